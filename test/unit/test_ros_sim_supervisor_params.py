@@ -22,7 +22,7 @@ def test_values_are_applied():
     assert cfg.servo_gain == 2.0 and isinstance(cfg.servo_gain, float)
     assert cfg.lost_frames == 3 and isinstance(cfg.lost_frames, int)
     assert cfg.timeouts[Stage.SERVO] == 4.5
-    assert cfg.timeouts[Stage.REACH] == SupervisorConfig().timeouts[Stage.REACH]
+    assert cfg.timeouts[Stage.ORIENT] == SupervisorConfig().timeouts[Stage.ORIENT]
     assert cfg.joint_lower == (-1.0,) * 6
     assert "timeout_servo=4.5" in describe(cfg)
 
@@ -34,7 +34,8 @@ def test_values_are_applied():
     ({"lost_frames": 2.5}, "integer"),
     ({"lost_frames": True}, "number"),
     ({"n_frames": 0}, "n_frames"),
-    ({"timeout_reach": 0.0}, "positive"),
+    ({"timeout_orient": 0.0}, "positive"),
+    ({"timeout_reach": 1.0}, "unknown"),
     ({"joint_lower": [0.0] * 5}, "six"),
     ({"joint_lower": [2.0] * 6, "joint_upper": [1.0] * 6}, "increasing"),
 ])

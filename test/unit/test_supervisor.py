@@ -13,16 +13,24 @@ import pytest
 from fastorient import FastOrient
 from fastorient.control import grasp_geometry
 from fastorient.control.intrinsics import Intrinsics
-from fastorient.control.supervisor import (Command, CommandKind, GraspSupervisor, Observation, Stage,
-                                           SupervisorConfig)
+from fastorient.control.supervisor import (MOTION_KINDS, Command, CommandKind, GraspSupervisor, GripperState,
+                                           Observation, Stage, SupervisorConfig)
 
 W, H, F = 640, 480, 520.0
 INTR = Intrinsics(F, F, (W - 1) / 2, (H - 1) / 2, W, H)
 DT = 0.1
 
 
+DOWN = np.column_stack([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])  # optical frame looking down
+
+
 class CameraWorld:
-    """An ellipse (semi axes in m) at (tx, ty, tz) in the camera frame, long axis at ``angle``."""
+    """An ellipse (semi axes in m) at (tx, ty, tz) in the camera frame, long axis at ``angle``.
+
+    The camera looks straight down at a table (z = 0) on which the ellipse's centre lies 2 cm
+    high (SupervisorConfig.object_centre_height); Cartesian moves finish at once (or never),
+    the gripper stalls on the object at a 4 cm gap.
+    """
 
     def __init__(self, angle_deg=30.0, semi=(0.06, 0.02), offset=(0.02, -0.015), depth=0.20):
         self.tx, self.ty = offset
@@ -34,8 +42,10 @@ class CameraWorld:
         self.done_seq = -1
         self.failed_seq = -1
         self.complete_motions = True
-        self.held = None
-        self.lift = None
+        self.gripper = None
+        self.gap = 0.14
+        self.lifted = 0.0
+        self.object_width = 0.04
         self.t = 0.0
         self.seq = 0
         self.log = []
@@ -48,28 +58,37 @@ class CameraWorld:
             cv2.ellipse(img, (c, axes, -math.degrees(self.angle)), (200, 30, 30), -1)
         return img
 
+    def camera_position(self):
+        return np.array([0.0, 0.0, self.tz + 0.02 + self.lifted])
+
     def observe(self, frame=True, stamp_age=0.0, repeat_seq=False):
         if frame and not repeat_seq:
             self.seq += 1
         return Observation(t=self.t, rgb=self.render() if frame else None, frame_seq=self.seq if frame else None,
                            frame_stamp=self.t - stamp_age if frame else None, intrinsics=INTR,
                            wrist_angle=self.wrist, joint_positions=(0, -1.5, -1.5, -1.5, 1.57, self.wrist),
-                           done_seq=self.done_seq, failed_seq=self.failed_seq, held=self.held,
-                           lift_height=self.lift, gripper_opening=0.02)
+                           camera_position=self.camera_position(), camera_rotation=DOWN, surface_z=0.0,
+                           done_seq=self.done_seq, failed_seq=self.failed_seq, gripper=self.gripper,
+                           gripper_opening=self.gap)
 
     def execute(self, cmd: Command):
         self.log.append(cmd)
         if cmd.kind == CommandKind.TWIST:
             vx, vy, vz, _, _, wz = np.asarray(cmd.twist) * DT
             self.tx, self.ty, self.tz, self.angle = self.tx - vx, self.ty - vy, self.tz - vz, self.angle + wz
-        elif cmd.kind in (CommandKind.REACH, CommandKind.ROTATE_WRIST, CommandKind.INSERT,
-                          CommandKind.CLOSE_GRIPPER, CommandKind.LIFT, CommandKind.PREGRASP):
+        elif cmd.kind in MOTION_KINDS:
             if cmd.seq > self.done_seq and self.complete_motions:
                 if cmd.kind == CommandKind.ROTATE_WRIST:
                     self.angle += cmd.wrist_angle - self.wrist  # +d on the wrist turns the image by +d
                     self.wrist = cmd.wrist_angle
-                if cmd.kind == CommandKind.LIFT:
-                    self.held, self.lift = True, cmd.distance
+                elif cmd.kind in (CommandKind.INSERT, CommandKind.BACKOFF):
+                    self.tz += float(cmd.position[2] - self.camera_position()[2])
+                elif cmd.kind == CommandKind.LIFT:
+                    self.lifted += float(cmd.position[2] - self.camera_position()[2])
+                elif cmd.kind == CommandKind.CLOSE_GRIPPER:
+                    held = self.visible and self.tz < 0.1
+                    self.gap = self.object_width if held else 0.0
+                    self.gripper = GripperState(self.gap, 40.0, stalled=held, reached_goal=not held, seq=cmd.seq)
                 self.done_seq = cmd.seq
         self.t += DT
 
@@ -95,7 +114,7 @@ def test_normal_path_reaches_every_stage_and_succeeds():
     world = CameraWorld(angle_deg=30.0)
     sup = GraspSupervisor(SupervisorConfig(), FastOrient())
     stages = run(world, sup)
-    assert stages == [Stage.REACH, Stage.ORIENT, Stage.SERVO, Stage.GRASP, Stage.LIFT, Stage.VERIFY, Stage.SUCCEEDED]
+    assert stages == [Stage.ORIENT, Stage.SERVO, Stage.GRASP, Stage.LIFT, Stage.VERIFY, Stage.SUCCEEDED]
     res = sup.result
     assert res.success and res.status == Stage.SUCCEEDED and res.reason == ""
     assert abs(math.degrees(res.object_angle) - 30.0) < 2.0
@@ -105,9 +124,12 @@ def test_normal_path_reaches_every_stage_and_succeeds():
     assert res.servo_converged and res.servo_iterations >= 2
     assert abs(world.tx) < 0.004 and abs(world.ty) < 0.004
     order = [k for k in kinds(world) if k not in (CommandKind.HOLD, CommandKind.TWIST)]
-    assert order == [CommandKind.REACH, CommandKind.ROTATE_WRIST, CommandKind.INSERT, CommandKind.CLOSE_GRIPPER,
+    assert order == [CommandKind.ROTATE_WRIST, CommandKind.INSERT, CommandKind.CLOSE_GRIPPER,
                      CommandKind.LIFT, CommandKind.STOP]
-    assert set(res.stage_times) == {"REACH", "ORIENT", "SERVO", "GRASP", "LIFT", "VERIFY"}
+    assert res.held and abs(res.grip_width - 0.04) < 1e-9 and abs(res.lift_height - 0.10) < 1e-9
+    # The depth at ORIENT came from the table plane: the ellipse is 20 cm away.
+    assert abs(res.look_depth - 0.20) < 0.01
+    assert set(res.stage_times) == {"ORIENT", "SERVO", "GRASP", "LIFT", "VERIFY"}
     assert all(v >= 0 for v in res.stage_times.values())
     # The servo holds the wrist: no rotation about the optical axis in any twist.
     assert all(c.twist[5] == 0 for c in world.log if c.kind == CommandKind.TWIST)
@@ -134,9 +156,55 @@ def test_not_found_aborts_without_wrist_motion():
     world.visible = False
     sup = GraspSupervisor(SupervisorConfig(), FastOrient())
     stages = run(world, sup)
-    assert stages[-1] == Stage.ABORTED and "not found" in sup.result.reason
+    assert stages[-1] == Stage.ABORTED and "nothing in view" in sup.result.reason
     assert sup.result.failed_stage == Stage.ORIENT
-    assert CommandKind.ROTATE_WRIST not in kinds(world) and CommandKind.TWIST not in kinds(world)
+    # It backed off 10 cm along the optical axis once, looked again, then refused.
+    moves = [k for k in kinds(world) if k not in (CommandKind.HOLD, CommandKind.STOP)]
+    assert moves == [CommandKind.BACKOFF]
+    assert abs(world.tz - 0.30) < 1e-9
+
+
+def test_a_target_cut_by_the_border_is_seen_after_backing_off():
+    world = CameraWorld(depth=0.20)
+    world.visible = False
+    sup = GraspSupervisor(SupervisorConfig(), FastOrient())
+    sup.start(world.t)
+    for _ in range(400):
+        cmd = sup.update(world.observe())
+        world.execute(cmd)
+        if cmd.kind == CommandKind.BACKOFF:
+            world.visible = True  # farther back, the object is whole in view
+        if sup.done:
+            break
+    assert sup.result.success, sup.result.reason
+    assert abs(sup.result.look_depth - 0.30) < 0.02
+
+
+def test_nothing_between_the_fingers_aborts_before_the_lift():
+    world = CameraWorld()
+    world.object_width = 0.0  # the gripper closes to 0 without stalling
+    sup = GraspSupervisor(SupervisorConfig(), FastOrient())
+    orig = world.execute
+
+    def execute(cmd):
+        orig(cmd)
+        if cmd.kind == CommandKind.CLOSE_GRIPPER:
+            world.gap = 0.0
+            world.gripper = GripperState(0.0, 0.0, stalled=False, reached_goal=True, seq=cmd.seq)
+    world.execute = execute
+    stages = run(world, sup)
+    assert stages[-1] == Stage.ABORTED and sup.result.failed_stage == Stage.GRASP
+    assert "nothing between the fingers" in sup.result.reason
+    assert CommandKind.LIFT not in kinds(world)
+
+
+def test_an_object_that_slips_out_during_verify_is_not_held():
+    world = CameraWorld()
+    sup = GraspSupervisor(SupervisorConfig(), FastOrient())
+    _run_to(world, sup, Stage.VERIFY)
+    world.gap = 0.0  # the squeezing fingers closed: the object fell out
+    world.execute(sup.update(world.observe()))
+    assert sup.result.status == Stage.ABORTED and "not held" in sup.result.reason
 
 
 def _run_to(world, sup, stage, max_steps=200):
@@ -180,12 +248,13 @@ def test_lost_target_holds_then_aborts():
 
 def test_timeout_aborts_with_a_reason():
     world = CameraWorld()
-    world.complete_motions = False  # the arm never reports the approach done
+    world.complete_motions = False  # the arm never reports the wrist rotation done
     sup = GraspSupervisor(SupervisorConfig(), FastOrient())
     stages = run(world, sup, max_steps=400)
     assert stages[-1] == Stage.ABORTED
-    assert "timeout in REACH" in sup.result.reason
-    assert 15.0 <= sup.result.stage_times["REACH"] <= 15.0 + 2 * DT
+    assert "timeout in ORIENT" in sup.result.reason
+    limit = sup.config.timeouts[Stage.ORIENT]
+    assert limit <= sup.result.stage_times["ORIENT"] <= limit + 2.0  # + the frames it waited for
 
 
 @pytest.mark.parametrize("how", ["old_stamp", "repeated_seq", "no_frame"])
@@ -220,11 +289,15 @@ def test_failed_motion_and_joint_limits_abort():
     world = CameraWorld()
     sup = GraspSupervisor(SupervisorConfig(), FastOrient())
     sup.start(0.0)
-    cmd = sup.update(world.observe())
-    assert cmd.kind == CommandKind.REACH
+    for _ in range(40):
+        cmd = sup.update(world.observe())
+        world.t += DT
+        if cmd.kind == CommandKind.ROTATE_WRIST:
+            break
+    assert cmd.kind == CommandKind.ROTATE_WRIST
     world.failed_seq = cmd.seq
     assert sup.update(world.observe()).kind == CommandKind.STOP
-    assert sup.result.status == Stage.ABORTED and "failed" in sup.result.reason
+    assert sup.result.status == Stage.ABORTED and "could not be done" in sup.result.reason
 
     world = CameraWorld()
     cfg = SupervisorConfig(joint_lower=(-6.0,) * 6, joint_upper=(6.0,) * 6)
@@ -256,7 +329,6 @@ def test_tilted_camera_goes_to_a_top_down_pregrasp_across_the_object():
     rot = np.column_stack([np.cross(y, z), y, z])
     pos = np.array([0.0, 0.0, 0.0]) - 0.20 * z + np.array([0.0, 0.0, 0.02])
     sup.start(0.0)
-    world.execute(sup.update(world.observe()))
     for _ in range(20):
         obs = world.observe()
         obs.camera_position, obs.camera_rotation, obs.surface_z = pos, rot, 0.0
@@ -281,10 +353,11 @@ def _run_with_camera(world, sup, frame_every, max_steps=2000):
 
 
 def test_a_slow_camera_does_not_time_out_orient_or_servo():
-    # 1.25 Hz: the 15 ORIENT frames take 12 s (over ORIENT's 10 s) and every servo step 0.8 s.
+    # 0.83 Hz: the 15 ORIENT frames take 18 s (over ORIENT's 15 s) and every servo step 1.2 s
+    # (the servo's twist is kept 0.25 s after each frame, then the arm holds still).
     world = CameraWorld(angle_deg=30.0)
-    sup = GraspSupervisor(SupervisorConfig(), FastOrient())
-    _run_with_camera(world, sup, frame_every=8)
+    sup = GraspSupervisor(SupervisorConfig(total_timeout=120.0), FastOrient())
+    _run_with_camera(world, sup, frame_every=12)
     assert sup.result.success, sup.result.reason
     assert sup.result.stage_times["ORIENT"] > sup.config.timeouts[Stage.ORIENT]
     assert sup.estimate.n_frames == 15
@@ -351,7 +424,7 @@ def test_tilted_view_looks_again_from_above_and_corrects_the_wrist():
     seen = []
     for _ in range(400):
         obs = world.observe()
-        if not seen or seen[-1] != CommandKind.PREGRASP:
+        if CommandKind.PREGRASP not in seen:  # the camera model then looks from above
             obs.camera_position, obs.camera_rotation, obs.surface_z = pos, rot, 0.0
         cmd = sup.update(obs)
         world.execute(cmd)
@@ -359,7 +432,7 @@ def test_tilted_view_looks_again_from_above_and_corrects_the_wrist():
         if sup.done:
             break
     motions = [k for k in seen if k not in (CommandKind.HOLD, CommandKind.TWIST)]
-    assert motions[:3] == [CommandKind.REACH, CommandKind.PREGRASP, CommandKind.ROTATE_WRIST]
+    assert motions[:2] == [CommandKind.PREGRASP, CommandKind.ROTATE_WRIST]
     res = sup.result
     assert res.success and res.top_down and res.refined
     assert abs(math.degrees(res.refined_object_angle)) < 2.0
@@ -376,7 +449,7 @@ def test_servo_aims_anew_when_another_region_takes_over():
     _run_to(world, sup, Stage.SERVO)
     for _ in range(3):
         world.execute(sup.update(world.observe()))
-    goal = sup.servo.desired_area_px
+    goal = sup.servo_stage.servo.desired_area_px
     world.semi = (world.semi[0] / 2, world.semi[1] / 2)
     for _ in range(300):
         world.execute(sup.update(world.observe()))
@@ -384,4 +457,4 @@ def test_servo_aims_anew_when_another_region_takes_over():
             break
     assert sup.result.success, sup.result.reason
     assert sup.result.servo_retargets == 1
-    assert sup.servo.desired_area_px < 0.5 * goal
+    assert sup.servo_stage.servo.desired_area_px < 0.6 * goal  # a quarter of the area, aimed closer

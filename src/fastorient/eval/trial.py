@@ -21,7 +21,7 @@ import numpy as np
 
 from fastorient import FastOrient, Params
 from fastorient.control.supervisor import GraspSupervisor, Stage, SupervisorConfig, WORK_STAGES
-from fastorient.eval.sim_driver import SimExecutor
+from fastorient.eval.lockstep import LockstepRobot
 from fastorient.eval.categories import orientation_category
 from fastorient.vision.axial import axial_difference
 from fastorient.vision.overlay import draw_overlay
@@ -124,24 +124,19 @@ class _Pictures:
         self.written.append(path)
 
 
-#: Where along each approach (0 = 35 cm, 1 = 20 cm) REACH stops and FastOrient measures. The
-#: lateral camera looks horizontally from 8 cm above the table, so at 20 cm the object sits on
-#: the bottom edge of the image (cut off, and farther from the centre than background items on
-#: the horizon); at 29 cm it is whole and the nearest region to the centre. From above, a 17 cm
-#: banana turned along the image's short side no longer fits at 20 cm (FastOrient then sees a
-#: region cut by the border); at 24.5 cm it does.
+#: Where along each approach (0 = 35 cm, 1 = 20 cm) the evaluation's scripted approach stops
+#: before the grasp starts and FastOrient measures. The lateral camera looks horizontally from
+#: 8 cm above the table, so at 20 cm the object sits on the bottom edge of the image (cut off,
+#: and farther from the centre than background items on the horizon); at 29 cm it is whole and
+#: the nearest region to the centre. From above, a 17 cm banana turned along the image's short
+#: side no longer fits at 20 cm; at 24.5 cm it does.
 REACH_FRACTION = {"top": 0.7, "angulated": 0.7, "variable": 0.7, "lateral": 0.4}
 
 
 def default_config(world) -> SupervisorConfig:
-    """Supervisor settings for the world's scene: joint limits, robot base, where REACH stops."""
-    approach = world.approach
-    fraction = REACH_FRACTION.get(approach.name, 1.0)
-    depth = approach.start_distance + (approach.end_distance - approach.start_distance) * fraction
+    """SupervisorConfig defaults with the simulated arm's joint limits and base position."""
     return SupervisorConfig(joint_lower=tuple(world.robot.lower), joint_upper=tuple(world.robot.upper),
-                            robot_xy=tuple(float(v) for v in world.robot.base_position[:2]),
-                            reach_fraction=fraction, reach_depth=depth,
-                            approach_start_depth=approach.start_distance, approach_end_depth=approach.end_distance)
+                            robot_xy=tuple(float(v) for v in world.robot.base_position[:2]))
 
 
 def make_world(gui: bool = False):
@@ -193,16 +188,19 @@ def _run(world, object, background, approach, yaw, seed, paper, out_dir, config,
             captured.setdefault(stage, rgb)   # the first frame of ORIENT and of SERVO
             captured[(stage, "last")] = rgb
 
-    executor = SimExecutor(world, on_frame=on_frame)
     if pics is not None:
         pics.save("outside_before", world.outside_rgb())
         pics.wrist("wrist_0_start", world.camera_rgb(), caption="start of the approach (35 cm)")
+    # The paper's scripted approach: a step of the evaluation, before the grasp (which starts
+    # from wherever the camera is).
+    world.move_along_approach(REACH_FRACTION.get(world.approach.name, 1.0))
+    robot = LockstepRobot(world, on_frame=on_frame)
     truth = truth_for = None
     sup.start(world.sim_time)
     stage = sup.stage
     steps = 0
     while not sup.done:
-        obs = executor.observe(sup.stage, sup.wants_frame)
+        obs = robot.observe(sup.stage, sup.wants_frame)
         cmd = sup.update(obs)
         if sup.estimate is not None and sup.estimate is not truth_for:
             # The camera has not moved since the frames (a retry measures again further back).
@@ -210,9 +208,9 @@ def _run(world, object, background, approach, yaw, seed, paper, out_dir, config,
         if pics is not None and sup.stage != stage:
             _stage_picture(pics, world, stage, sup, captured)
         stage = sup.stage
-        executor.execute(cmd)
+        robot.execute(cmd)
         steps += 1
-        if steps > 5000:  # the supervisor's timeouts end a trial long before this
+        if steps > 20000:  # the supervisor's timeouts end a trial long before this
             sup.cancel("runaway trial")
     if truth is None:
         truth = world.ground_truth(with_mask=False)
@@ -237,7 +235,7 @@ def _run(world, object, background, approach, yaw, seed, paper, out_dir, config,
         grasp_success=success, lift_height_m=round(float(gt_final.lift_height), 4),
         status=res.status.value, reason=res.reason,
         stage_times={k: round(v, 3) for k, v in res.stage_times.items()},
-        sim_time_s=round(world.sim_time, 3), wall_time_s=0.0, renders=executor.renders,
+        sim_time_s=round(world.sim_time, 3), wall_time_s=0.0, renders=robot.renders,
         refined_object_angle_deg=_deg(res.refined_object_angle) if res.refined else None,
         refine_rotation_deg=round(math.degrees(res.refine_rotation), 3))
     if pics is not None:

@@ -1,36 +1,28 @@
-"""grasp_supervisor: the `grasp` action (fastorient/Grasp) running the library's state machine.
+"""grasp_supervisor: the `grasp` action (fastorient/Grasp) through the robot interface only.
 
-The decisions are :class:`fastorient.control.supervisor.GraspSupervisor`'s, the same object the
-lock-step evaluation (fastorient.eval.trial) steps: this node only builds an
-:class:`~fastorient.control.supervisor.Observation` from ROS messages whenever something happens
-(a new wrist frame, a finished motion, a ~rate tick), calls ``update`` and carries out the
-:class:`~fastorient.control.supervisor.Command`:
+The decisions are :class:`fastorient.control.supervisor.GraspSupervisor`'s and the motions are
+:class:`fastorient.control.motion_executor.MotionExecutor`'s -- the same objects the lock-step
+evaluation steps (:mod:`fastorient.eval.lockstep`). This node builds an
+:class:`~fastorient.control.supervisor.Observation` from ROS messages on every tick (``~rate``)
+and every new wrist frame, and sends what the executor says:
 
-    REACH, PREGRASP, ROTATE_WRIST, INSERT, LIFT, CLOSE_GRIPPER, OPEN_GRIPPER
-                -> the sim's ``motion`` service (fastorient/SimMotion), called from a worker
-                   thread; its answer becomes Observation.done_seq / failed_seq
-    TWIST       -> ``camera_twist`` (geometry_msgs/TwistStamped, camera optical frame); the
-                   ViSP moment servo's output (VispMomentServo inside the supervisor)
-    HOLD        -> a zero twist (once, after a twist)
-    STOP        -> a zero twist and the sim's ``stop`` service (cancel, abort, end)
+    camera_twist     geometry_msgs/TwistStamped (``~camera_frame``) -> arm_bridge_node: the ViSP
+                     servo's twists and the Cartesian moves (back off, top-down pre-grasp, final
+                     approach, lift), closed-loop on tf
+    wrist_command    std_msgs/Float64 (rad, wrist_3 target) -> arm_bridge_node
+    ~gripper_action  control_msgs/GripperCommandAction (default gripper_controller/gripper_cmd)
 
-ORIENT's 15-frame estimate is FastOrient.estimate on the frames this node receives (the library's
-own call, as in the evaluation). What only the simulator knows -- held, lift height, and the
-insert limit from the table plane -- comes from ``get_ground_truth`` (fastorient/GetGroundTruth),
-asked in SERVO (once per frame), LIFT and VERIFY. The camera's world pose comes from tf
-(``~world_frame`` -> ``~camera_frame``), the table height from ``~surface_z``.
+It reads ``wrist_camera/image_raw`` + ``camera_info``, ``joint_states`` (the wrist angle, the
+joint-limit check, the finger gap when the gripper's joints are in it) and tf (``~world_frame``
+-> ``~camera_frame``, from robot_state_publisher). The table top is the parameter
+``~surface_z`` (in ``~world_frame``). Nothing here calls a simulator service: the grasp starts
+from wherever the camera is, on the object in view; the object is held when the gripper stalled
+on it before closing fully. A goal is preempted (cancelled) at any stage: zero twist, wrist
+target cancelled, result with success=false. Aborts carry the supervisor's reason.
 
-Subscribes ``wrist_camera/image_raw``, ``wrist_camera/camera_info`` (intrinsics) and
-``joint_states``; publishes ``camera_twist``; offers the action ``grasp``. Feedback carries the
-stage and the elapsed time; the result the estimate, the wrist rotation, servo figures, lift and
-stage durations. A goal is preempted (cancelled) at any stage: zero twist, sim stopped, result
-with success=false. Aborts (timeout, target lost or not found, stale camera, joint limits, not
-held) carry the supervisor's reason in ``result.message``.
-
-Private parameters: every SupervisorConfig field (fastorient.ros.supervisor_params), every
-fastorient.Params field (as for fastorient_node), ``~rate`` (20 Hz ticks), ``~timeout``
-(whole-goal limit, 60 s), ``~info_timeout`` (wait for camera_info, 5 s), ``~servo_enable_service``
-(servo_node's enable service, switched off while a goal runs; "" = none).
+Parameters: every SupervisorConfig field (:mod:`fastorient.ros.supervisor_params`), every
+fastorient.Params field (as for fastorient_node), every MotionConfig field as ``~motion_<name>``,
+and :data:`NODE_PARAMS`.
 """
 import dataclasses
 import math
@@ -41,66 +33,74 @@ import actionlib
 import numpy as np
 import rospy
 import tf2_ros
+from control_msgs.msg import GripperCommandAction, GripperCommandGoal
 from geometry_msgs.msg import TwistStamped
 from sensor_msgs.msg import CameraInfo, Image, JointState
-from std_srvs.srv import SetBool, Trigger
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool
 
 from fastorient import FastOrient
 from fastorient.control.intrinsics import Intrinsics
-from fastorient.control.supervisor import (CommandKind, GraspSupervisor, MOTION_KINDS,
-                                           Observation, Stage)
+from fastorient.control.motion_executor import MotionConfig, MotionExecutor
+from fastorient.control.supervisor import GraspSupervisor, GripperState, Observation, Stage
 from fastorient.msg import GraspAction, GraspFeedback, GraspResult
 from fastorient.ros import supervisor_params
 from fastorient.ros.image_conversion import ImageRejected, image_to_rgb
+from fastorient.ros.node_params import Param, convert, finite, positive, read_params
 from fastorient.ros.param_conversion import field_names, params_from
-from fastorient.ros.sim_commands import quaternion_to_rot, rot_to_quaternion
-from fastorient.srv import GetGroundTruth, SimMotion, SimMotionRequest
+from fastorient.ros.sim_commands import quaternion_to_rot
 
+UR_JOINTS = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
+             "wrist_3_joint"]
 NODE_PARAMS = {
-    "rate": 20.0,                 # [Hz] supervisor ticks between frames
-    "timeout": 60.0,              # [s] whole-goal limit when the goal says 0
-    "info_timeout": 5.0,          # [s] wait for camera_info and joint_states at goal start
-    "camera_frame": "wrist_camera_optical_frame",
-    "world_frame": "world",
-    "surface_z": None,            # [m] table top in world_frame; None = the simulated table's
-    "servo_enable_service": "servo_node/enable",
-    "arm_joints": ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
-                   "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"],
-    "finger_joints": ["left_finger_joint", "right_finger_joint"],
-    "buff_size": 2 ** 24,
+    "rate": Param(50.0, float, positive, "[Hz] supervisor ticks (the arm bridge's watchdog is 0.1 s)"),
+    "timeout": Param(60.0, float, positive, "[s] whole-goal limit when the goal says 0"),
+    "info_timeout": Param(5.0, float, positive, "[s] wait for camera_info, joint_states, tf, the gripper"),
+    "camera_frame": Param("wrist_camera_optical_frame", str, doc="the wrist camera's optical frame"),
+    "world_frame": Param("world", str, doc="the frame of ~surface_z (tf parent of the arm)"),
+    "surface_z": Param(None, float, finite, "[m] the table top's height in ~world_frame (required)"),
+    "gripper_action": Param("gripper_controller/gripper_cmd", str, doc="control_msgs/GripperCommand action"),
+    "servo_enable_service": Param("servo_node/enable", str, doc="switched off while a goal runs; '' = none"),
+    "arm_joints": Param(UR_JOINTS, list, doc="the six arm joints in joint_states"),
+    "finger_joints": Param(["left_finger_joint", "right_finger_joint"], list,
+                           doc="prismatic finger joints (their sum is the gap); [] = none reported"),
+    "buff_size": Param(2 ** 24, int, positive, "[bytes] image subscriber buffer"),
 }
-#: Stages in which the supervisor asks the simulator for its state.
-_TRUTH_STAGES = (Stage.SERVO, Stage.LIFT, Stage.VERIFY)
+MOTION_PREFIX = "motion_"
+
+
+def motion_config_from(get):
+    """MotionConfig from ``~motion_<field>`` parameters (``get(name, default)``)."""
+    base = MotionConfig()
+    values = {}
+    for f in dataclasses.fields(MotionConfig):
+        default = getattr(base, f.name)
+        values[f.name] = convert(MOTION_PREFIX + f.name, Param(default, float),
+                                 get("~" + MOTION_PREFIX + f.name, default))
+    return MotionConfig(**values)
 
 
 class GraspSupervisorNode:
     """The action server; one goal at a time, run in actionlib's goal thread.
 
     Raises:
-        ValueError: a bad parameter (the message names it).
+        ValueError: a bad or missing parameter (the message names it).
     """
 
     def __init__(self):
-        node = {k: rospy.get_param("~" + k, v) for k, v in NODE_PARAMS.items()}
-        for key in ("rate", "timeout", "info_timeout"):
-            node[key] = float(node[key])
-            if not (math.isfinite(node[key]) and node[key] > 0):
-                raise ValueError(f"~{key} must be a positive number, got {node[key]}")
+        node = read_params(NODE_PARAMS, rospy.get_param, "grasp_supervisor", rospy.loginfo)
         if node["surface_z"] is None:
-            from fastorient.sim.scene import TABLE
-            node["surface_z"] = float(TABLE.top_z)
-        node["surface_z"] = float(node["surface_z"])
-        if not math.isfinite(node["surface_z"]):
-            raise ValueError(f"~surface_z must be finite, got {node['surface_z']}")
+            raise ValueError("~surface_z (the table top's height in ~world_frame, m) must be set")
         self.node_cfg = node
         sup_values = {k: rospy.get_param("~" + k) for k in supervisor_params.defaults()
                       if rospy.has_param("~" + k)}
         self.config = supervisor_params.config_from(sup_values)
+        self.motion_config = motion_config_from(rospy.get_param)
         lib_values = {k: rospy.get_param("~" + k) for k in field_names() if rospy.has_param("~" + k)}
         self.params = params_from(lib_values)
         self.detector = FastOrient(self.params)
-        rospy.loginfo("grasp_supervisor: %s", ", ".join(f"{k}={v!r}" for k, v in node.items()))
         rospy.loginfo("grasp_supervisor: SupervisorConfig(%s)", supervisor_params.describe(self.config))
+        rospy.loginfo("grasp_supervisor: %r", self.motion_config)
         rospy.loginfo("grasp_supervisor: FastOrient %r", self.params)
 
         self._lock = threading.Lock()
@@ -108,22 +108,19 @@ class GraspSupervisorNode:
         self._frame = None            # (rgb, seq, stamp [s])
         self._frame_seq = 0
         self._intrinsics = None
-        self._joints = None           # (arm q (6,), finger opening)
-        self._done_seq = -1
-        self._failed_seq = -1
-        self._twist_nonzero = False
-        self._running_seq = -1
+        self._joints = None           # (arm q (6,), finger gap or None)
+        self._gripper = None          # GripperState of the last finished goal
+        self._twisting = False
 
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.twist_pub = rospy.Publisher("camera_twist", TwistStamped, queue_size=1)
+        self.wrist_pub = rospy.Publisher("wrist_command", Float64, queue_size=1)
+        self.gripper = actionlib.SimpleActionClient(node["gripper_action"], GripperCommandAction)
         rospy.Subscriber("wrist_camera/image_raw", Image, self._on_image, queue_size=1,
                          buff_size=int(node["buff_size"]), tcp_nodelay=True)
         rospy.Subscriber("wrist_camera/camera_info", CameraInfo, self._on_info, queue_size=1)
         rospy.Subscriber("joint_states", JointState, self._on_joints, queue_size=1)
-        self.motion = rospy.ServiceProxy("motion", SimMotion)
-        self.stop = rospy.ServiceProxy("stop", Trigger)
-        self.truth = rospy.ServiceProxy("get_ground_truth", GetGroundTruth)
         self.server = actionlib.SimpleActionServer("grasp", GraspAction, execute_cb=self._execute,
                                                    auto_start=False)
         self.server.start()
@@ -157,27 +154,33 @@ class GraspSupervisorNode:
         if not all(n in pos for n in arm):
             return
         fingers = [pos[n] for n in self.node_cfg["finger_joints"] if n in pos]
-        opening = float(np.mean(fingers)) if fingers else None
-        self._joints = (tuple(float(pos[n]) for n in arm), opening)
+        gap = float(np.sum(fingers)) if fingers and len(fingers) == len(self.node_cfg["finger_joints"]) else None
+        self._joints = (tuple(float(pos[n]) for n in arm), gap)
+
+    def _on_gripper_done(self, seq, state, result):
+        if result is None:
+            rospy.logwarn("grasp_supervisor: gripper goal ended (state %d) without a result", state)
+            return
+        with self._lock:
+            self._gripper = GripperState(position=float(result.position), effort=float(result.effort),
+                                         stalled=bool(result.stalled), reached_goal=bool(result.reached_goal),
+                                         seq=seq)
+        self._wake.set()
 
     # ------------------------------------------------------------- the goal
     def _execute(self, goal):
         timeout = goal.timeout if goal.timeout > 0 and math.isfinite(goal.timeout) else self.node_cfg["timeout"]
         t_goal = time.monotonic()
         self._switch_servo_node_off()
-        if not self._wait_inputs():
-            self.server.set_aborted(GraspResult(success=False, stage="IDLE",
-                                                message="no camera_info or joint_states: is sim_node running?"))
+        missing = self._wait_inputs()
+        if missing:
+            self.server.set_aborted(GraspResult(success=False, stage="IDLE", message=f"no {missing}: is the "
+                                                "robot interface (driver, robot_state_publisher, camera) up?"))
             return
-        # One limit for the whole goal: the supervisor's total_timeout (on the ROS clock) is set to
-        # it, and the wall-clock check in the loop below is its backstop for a clock that stops
-        # (a dead simulator under use_sim_time).
         sup = GraspSupervisor(dataclasses.replace(self.config, total_timeout=timeout), self.detector)
+        executor = MotionExecutor(self.motion_config)
         with self._lock:
-            self._done_seq = self._failed_seq = -1
             last_seq_seen = self._frame[1] if self._frame is not None else 0
-        motion_thread = None
-        insert_limit = held = lift = None
         reason_override = None
         stage = None
         last_feedback = 0.0
@@ -187,38 +190,27 @@ class GraspSupervisorNode:
                 sup.cancel("shutting down")
             elif self.server.is_preempt_requested():
                 sup.cancel("preempted")
-            elif time.monotonic() - t_goal > timeout:
+            elif time.monotonic() - t_goal > timeout:  # backstop for a clock that stopped
                 reason_override = f"timeout: the grasp took more than {timeout:g} s"
                 sup.cancel(reason_override)
             with self._lock:
-                frame = self._frame
-                done_seq, failed_seq = self._done_seq, self._failed_seq
+                frame, gripper = self._frame, self._gripper
             rgb = seq = stamp = None
-            new_frame = frame is not None and frame[1] > last_seq_seen
-            if new_frame:
+            if frame is not None and frame[1] > last_seq_seen:
                 rgb, seq, stamp = frame
                 last_seq_seen = seq
             joints = self._joints
             cam_pos, cam_rot = self._camera_pose()
-            if sup.stage in _TRUTH_STAGES and (new_frame or sup.stage != Stage.SERVO) \
-                    and not (motion_thread and motion_thread.is_alive()):
-                gt = self._ground_truth()
-                if gt is not None:
-                    insert_limit, held, lift = gt.insert_limit, gt.held, gt.lift_height
+            t = rospy.get_time()
             obs = Observation(
-                t=rospy.get_time(), rgb=rgb, frame_seq=seq, frame_stamp=stamp,
-                intrinsics=self._intrinsics,
-                wrist_angle=joints[0][5] if joints else None,
-                joint_positions=joints[0] if joints else None,
-                camera_position=cam_pos, camera_rotation=cam_rot,
-                surface_z=self.node_cfg["surface_z"],
-                done_seq=done_seq, failed_seq=failed_seq,
-                insert_limit=insert_limit if sup.stage == Stage.SERVO else None,
-                held=held if sup.stage in (Stage.LIFT, Stage.VERIFY) else None,
-                lift_height=lift if sup.stage in (Stage.LIFT, Stage.VERIFY) else None,
+                t=t, rgb=rgb, frame_seq=seq, frame_stamp=stamp, intrinsics=self._intrinsics,
+                wrist_angle=joints[0][5] if joints else None, joint_positions=joints[0] if joints else None,
+                camera_position=cam_pos, camera_rotation=cam_rot, surface_z=self.node_cfg["surface_z"],
+                done_seq=executor.done_seq, failed_seq=executor.failed_seq, gripper=executor.gripper,
                 gripper_opening=joints[1] if joints else None)
             cmd = sup.update(obs)
-            motion_thread = self._carry_out(cmd, motion_thread)
+            act = executor.step(cmd, t, cam_pos, cam_rot, obs.wrist_angle, gripper)
+            self._send(act)
             now = time.monotonic()
             if sup.stage != stage or now - last_feedback > 0.5:
                 if sup.stage != stage:
@@ -227,12 +219,31 @@ class GraspSupervisorNode:
                 last_feedback = now
                 if not sup.done:
                     self.server.publish_feedback(GraspFeedback(stage=stage.value, elapsed=now - t_goal))
+            if executor.message and executor.failed_seq == cmd.seq:
+                rospy.logwarn("grasp_supervisor: %s", executor.message)
             if not sup.done:
                 self._wake.wait(1.0 / self.node_cfg["rate"])
                 self._wake.clear()
-        if motion_thread is not None:
-            motion_thread.join(timeout=5.0)
         self._finish(sup, reason_override)
+
+    def _send(self, act):
+        """Carry out one Actuation: twist, wrist target, gripper goal, or stop."""
+        if act.stop:
+            self._publish_twist(np.zeros(6))
+            self.wrist_pub.publish(Float64(float("nan")))   # cancel a running wrist target
+            if self.gripper.simple_state != actionlib.SimpleGoalState.DONE:
+                self.gripper.cancel_goal()
+            return
+        if act.wrist_target is not None:
+            self.wrist_pub.publish(Float64(float(act.wrist_target)))
+        if act.gripper_goal is not None:
+            gap, effort, seq = act.gripper_goal
+            goal = GripperCommandGoal()
+            goal.command.position, goal.command.max_effort = float(gap), float(effort)
+            self.gripper.send_goal(goal, done_cb=lambda state, result, s=seq: self._on_gripper_done(s, state, result))
+        moving = bool(np.any(act.twist != 0))
+        if moving or self._twisting:  # a zero twist once after motion stops the arm now
+            self._publish_twist(act.twist)
 
     def _camera_pose(self):
         """The camera's newest world pose from tf: (position (3,), rotation 3x3) or (None, None)."""
@@ -245,61 +256,19 @@ class GraspSupervisorNode:
         return (np.array([t.translation.x, t.translation.y, t.translation.z]), quaternion_to_rot(q))
 
     def _wait_inputs(self):
+        """'' when camera_info, joint_states, tf and the gripper action are there, else what is missing."""
         deadline = time.monotonic() + self.node_cfg["info_timeout"]
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            if self._intrinsics is not None and self._joints is not None \
-                    and self._camera_pose()[0] is not None:
-                return True
+        while not rospy.is_shutdown():
+            missing = [name for name, ok in (
+                ("camera_info", self._intrinsics is not None), ("joint_states", self._joints is not None),
+                (f"tf {self.node_cfg['world_frame']} -> {self.node_cfg['camera_frame']}",
+                 self._camera_pose()[0] is not None),
+                (f"gripper action {self.node_cfg['gripper_action']}", self.gripper.wait_for_server(
+                    rospy.Duration(0.01)))) if not ok]
+            if not missing or time.monotonic() > deadline:
+                return ", ".join(missing)
             time.sleep(0.05)
-        return False
-
-    def _carry_out(self, cmd, motion_thread):
-        """Execute one command; returns the motion thread (new or still running)."""
-        if cmd.kind == CommandKind.TWIST:
-            self._publish_twist(cmd.twist)
-            return motion_thread
-        if self._twist_nonzero:
-            self._publish_twist(np.zeros(6))
-        if cmd.kind == CommandKind.STOP:
-            self._publish_twist(np.zeros(6))
-            try:
-                self.stop()
-            except (rospy.ServiceException, rospy.ROSException) as err:
-                rospy.logwarn("grasp_supervisor: stop service: %s", err)
-            return motion_thread
-        if cmd.kind in MOTION_KINDS and cmd.seq > max(self._done_seq, self._failed_seq) \
-                and not (motion_thread and motion_thread.is_alive() and self._running_seq == cmd.seq):
-            value = {CommandKind.REACH: cmd.fraction, CommandKind.ROTATE_WRIST: cmd.wrist_angle,
-                     CommandKind.INSERT: cmd.distance, CommandKind.LIFT: cmd.distance}.get(cmd.kind, 0.0)
-            self._running_seq = cmd.seq
-            pose = None
-            if cmd.kind == CommandKind.PREGRASP:
-                pose = (np.asarray(cmd.position, dtype=float), rot_to_quaternion(cmd.rotation))
-            thread = threading.Thread(target=self._run_motion, args=(cmd.kind.value, value, cmd.seq, pose),
-                                      daemon=True)
-            thread.start()
-            return thread
-        return motion_thread
-
-    def _run_motion(self, kind, value, seq, pose=None):
-        req = SimMotionRequest(kind=kind, value=float(value))
-        if pose is not None:
-            p, q = req.pose.position, req.pose.orientation
-            p.x, p.y, p.z = map(float, pose[0])
-            q.x, q.y, q.z, q.w = map(float, pose[1])
-        try:
-            resp = self.motion(req)
-            ok, message = resp.success, resp.message
-        except (rospy.ServiceException, rospy.ROSException) as err:
-            ok, message = False, str(err)
-        if not ok:
-            rospy.logwarn("grasp_supervisor: motion %s(%g): %s", kind, value, message)
-        with self._lock:
-            if ok:
-                self._done_seq = max(self._done_seq, seq)
-            else:
-                self._failed_seq = max(self._failed_seq, seq)
-        self._wake.set()
+        return "ROS (shutting down)"
 
     def _publish_twist(self, twist):
         twist = np.asarray(twist, dtype=float)
@@ -311,15 +280,7 @@ class GraspSupervisorNode:
         (msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z,
          msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z) = map(float, twist)
         self.twist_pub.publish(msg)
-        self._twist_nonzero = bool(np.any(twist))
-
-    def _ground_truth(self):
-        try:
-            resp = self.truth(with_mask=False)
-        except (rospy.ServiceException, rospy.ROSException) as err:
-            rospy.logwarn_throttle(2.0, f"grasp_supervisor: get_ground_truth: {err}")
-            return None
-        return resp if resp.success else None
+        self._twisting = bool(np.any(twist))
 
     def _switch_servo_node_off(self):
         name = self.node_cfg["servo_enable_service"]

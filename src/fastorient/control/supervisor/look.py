@@ -1,0 +1,193 @@
+"""ORIENT: look at the object in view, decide the wrist, and (after a tilted view) look again from above.
+
+A mixin of :class:`~fastorient.control.supervisor.machine.GraspSupervisor`; the state lives there.
+
+The look takes ``n_frames`` fresh frames with the arm still and asks FastOrient for the axial
+median. Its distance to the object comes from the table plane: the ray through the target's
+centroid meets the plane ``object_centre_height`` above the table. Nothing found (or an object
+too long to fit once turned) backs the camera off along its optical axis once (``retry_backoff``)
+and looks again; nothing found again refuses the grasp with no wrist motion.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fastorient.control import grasp_geometry
+from fastorient.control.supervisor.types import CommandKind, Stage
+
+
+class LookStages:
+    """ORIENT's sub-steps: "" (looking), "backing off", "rotating", "refining", "rerotating"."""
+
+    def _orient(self, obs, frame, t):
+        if self._sub == "backing off":
+            if not self._motion_done(obs):
+                return self._hold("backing off")
+            self._sub = ""
+            self._look_after = t
+            return self._hold("looking again")
+        if self._sub == "refining":
+            return self._refine(obs, frame, t)
+        if self._sub == "rerotating":
+            if self._motion_done(obs):
+                return self._begin_servo(t)
+            return self._hold("correcting the wrist")
+        if self._sub == "rotating":
+            if not self._motion_done(obs):
+                return self._hold("rotating the wrist" if not self._info.top_down else "to the pre-grasp")
+            if self._info.top_down and self.config.refine_frames > 0:
+                self._sub = "refining"
+                self._look_after = t  # frames taken during the motion do not count
+                return self._hold("from above: looking again")
+            return self._begin_servo(t)
+        return self._look(obs, frame, t)
+
+    def _look(self, obs, frame, t):
+        cfg = self.config
+        est = self._collect(obs, self._after_motion(obs, frame, t), cfg.n_frames)
+        if est is None:
+            return self._hold(f"frames {len(self._frames)}/{cfg.n_frames}")
+        self.estimate = est
+        hits = [d for d in est.detections if d.found]
+        self.last_detection = hits[-1] if hits else est.detections[-1]
+        self._info.found = bool(est.found)
+        self._info.n_found = int(est.n_found)
+        majors = [d.major_axis for d in hits if math.isfinite(d.major_axis)]
+        too_big = bool(majors) and obs.intrinsics is not None and float(np.median(majors)) > \
+            cfg.servo_fit * min(obs.intrinsics.width, obs.intrinsics.height)
+        if (not est.found or too_big) and cfg.retry_backoff > 0 and not self._retried \
+                and obs.camera_position is not None and obs.camera_rotation is not None:
+            # Not seen, or so long that turned along the image's short side it would cover the
+            # border (where FastOrient's improved mode learns the background): look from farther.
+            self._retried = True
+            self._sub = "backing off"
+            rot = np.asarray(obs.camera_rotation, dtype=float)
+            back = np.asarray(obs.camera_position, dtype=float) - rot[:, 2] * cfg.retry_backoff
+            return self._move(CommandKind.BACKOFF, back, rot, cfg.pregrasp_speed,
+                              f"back off {cfg.retry_backoff * 100:.0f} cm and look again")
+        if not est.found:
+            return self._finish(Stage.ABORTED, t, f"nothing in view: FastOrient found no target in "
+                                f"{len(est.detections)} frames (no wrist motion); bring the object into view")
+        centroid = self._centroid(est)
+        self._depth = self._look_depth(obs, centroid)
+        self._info.look_depth = self._depth
+        self._info.object_angle = float(est.object_angle)
+        self._info.gripper_angle = float(est.gripper_angle)
+        self._info.spread = float(est.spread)
+        self._info.is_round = bool(est.is_round)
+        wrist_now = obs.wrist_angle
+        if wrist_now is None or not math.isfinite(wrist_now):
+            return self._finish(Stage.ABORTED, t, "wrist angle unknown (no joint_states)")
+        wrist_now = float(wrist_now)
+        self._info.wrist_start = wrist_now
+        target = wrist_now
+        if not est.is_round:
+            try:
+                target = float(self.wrist_rule(float(est.gripper_angle), wrist_now))
+            except ValueError as exc:
+                return self._finish(Stage.ABORTED, t, f"joint limits: {exc}")
+        self._info.wrist_target = target
+        self._info.wrist_rotation = target - wrist_now
+        pregrasp = self._pregrasp_pose(obs, est, centroid)
+        if pregrasp is not None:
+            self._info.top_down = True
+            self._sub = "rotating"
+            return self._move(CommandKind.PREGRASP, pregrasp[0], pregrasp[1], cfg.pregrasp_speed,
+                              "tilted view: take the grasp axis from straight above")
+        if abs(self._info.wrist_rotation) < cfg.wrist_tolerance:
+            self._info.wrist_rotation = 0.0
+            self._info.wrist_target = wrist_now
+            return self._begin_servo(t)
+        self._sub = "rotating"
+        return self._motion(CommandKind.ROTATE_WRIST, wrist_angle=target,
+                            message=f"rotate the wrist by {math.degrees(self._info.wrist_rotation):.1f} deg")
+
+    def _after_motion(self, obs, frame, t):
+        """``frame`` unless it was taken before the last motion ended (it would be blurred or old)."""
+        stamp = obs.frame_stamp if obs.frame_stamp is not None else t
+        return frame if frame is not None and stamp >= self._look_after - 1e-9 else None
+
+    def _collect(self, obs, frame, n):
+        """Add ``frame`` (if any) to the look in progress; its estimate once ``n`` are in, else None.
+
+        The search mask is fixed at the look's first frame, so all its frames share it.
+        """
+        if frame is not None:
+            if not self._frames:
+                self._search = self._search_mask(obs)
+            self._frames.append(frame)
+        if len(self._frames) < n:
+            return None
+        frames, self._frames = self._frames, []
+        if self._search is None:
+            return self.detector.estimate(frames)
+        return self.detector.estimate(frames, search_mask=self._search)
+
+    @staticmethod
+    def _centroid(est):
+        hits = [d for d in est.detections if d.found]
+        return (float(np.median([d.centroid[0] for d in hits])), float(np.median([d.centroid[1] for d in hits])))
+
+    def _look_depth(self, obs, centroid):
+        """Camera-to-object distance: the centroid's ray meets the plane through a lying object's centre."""
+        cfg = self.config
+        if obs.camera_position is None or obs.camera_rotation is None or obs.surface_z is None \
+                or obs.intrinsics is None:
+            return cfg.default_depth
+        ray = grasp_geometry.pixel_ray(centroid[0], centroid[1], obs.intrinsics, obs.camera_rotation)
+        pos = np.asarray(obs.camera_position, dtype=float)
+        hit = grasp_geometry.intersect_plane_z(pos, ray, float(obs.surface_z) + cfg.object_centre_height)
+        if hit is None:
+            return cfg.default_depth
+        depth = float(np.linalg.norm(hit - pos))
+        return min(max(depth, cfg.servo_min_depth * 0.5), 2.0 * cfg.servo_max_depth)
+
+    def _pregrasp_pose(self, obs, est, centroid):
+        """The top-down pre-grasp (position, rotation) for a tilted camera, else None."""
+        cfg = self.config
+        if obs.camera_rotation is None or obs.camera_position is None or obs.surface_z is None \
+                or obs.intrinsics is None:
+            return None
+        rot = np.asarray(obs.camera_rotation, dtype=float)
+        pos = np.asarray(obs.camera_position, dtype=float)
+        if grasp_geometry.tilt_from_vertical(rot) <= cfg.top_tilt:
+            return None
+        point = grasp_geometry.object_on_table(centroid, self._depth, obs.intrinsics, pos, rot, obs.surface_z)
+        if point is None:
+            return None
+        axis = None if est.is_round else grasp_geometry.axis_on_table(
+            centroid, float(est.object_angle), point, obs.intrinsics, pos, rot)
+        toward = np.asarray(cfg.robot_xy, dtype=float) - point[:2]
+        return grasp_geometry.top_down_pregrasp(point, axis, cfg.pregrasp_height, toward)
+
+    def _refine(self, obs, frame, t):
+        """The second look from the top-down pre-grasp: correct the wrist by what it sees."""
+        est = self._collect(obs, self._after_motion(obs, frame, t), self.config.refine_frames)
+        if est is None:
+            return self._hold(f"from above: frames {len(self._frames)}/{self.config.refine_frames}")
+        self.refined_estimate = est
+        if not est.found:  # keep the first look's grasp; SERVO decides whether the target is there
+            return self._begin_servo(t)
+        hits = [d for d in est.detections if d.found]
+        self.last_detection = hits[-1]
+        self._info.refined = True
+        self._info.refined_object_angle = float(est.object_angle)
+        if est.is_round or obs.wrist_angle is None or not math.isfinite(obs.wrist_angle):
+            return self._begin_servo(t)
+        wrist_now = float(obs.wrist_angle)
+        try:
+            target = float(self.wrist_rule(float(est.gripper_angle), wrist_now))
+        except ValueError:  # the pre-grasp's own wrist angle is within the limits: keep it
+            return self._begin_servo(t)
+        if abs(target - wrist_now) < self.config.wrist_tolerance:
+            return self._begin_servo(t)
+        self._info.refine_rotation = target - wrist_now
+        self._info.wrist_target = target
+        self._sub = "rerotating"
+        return self._motion(CommandKind.ROTATE_WRIST, wrist_angle=target,
+                            message=f"from above: correct the wrist by {math.degrees(target - wrist_now):.1f} deg")
+
+
+__all__ = ["LookStages"]

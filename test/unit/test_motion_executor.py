@@ -1,0 +1,133 @@
+"""MotionExecutor: supervisor commands -> twists, wrist targets, gripper goals (no ROS, no simulator).
+
+The "robot" is a free-flying camera that follows the commanded twist exactly (or, for the stall
+tests, does not move at all).
+"""
+import math
+
+import cv2
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from fastorient.control.motion_executor import MotionConfig, MotionExecutor, cartesian_twist, pose_error
+from fastorient.control.supervisor import Command, CommandKind, GripperState, Stage
+
+DT = 0.02
+DOWN = np.column_stack([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+
+
+def integrate(pos, rot, twist, dt=DT):
+    """Move a camera by its own-frame twist for dt."""
+    v, w = rot @ twist[:3], rot @ twist[3:]
+    r, _ = cv2.Rodrigues(w * dt)
+    return pos + v * dt, r @ rot
+
+
+def move_cmd(kind, position, rotation, seq=1, speed=0.15):
+    return Command(kind, Stage.GRASP, seq, position=np.asarray(position, float), rotation=np.asarray(rotation, float),
+                   speed=speed)
+
+
+def run_move(cmd, pos, rot, follow=True, ticks=2000):
+    ex = MotionExecutor()
+    t = 0.0
+    speeds = []
+    for _ in range(ticks):
+        act = ex.step(cmd, t, pos, rot)
+        speeds.append(float(np.linalg.norm(act.twist[:3])))
+        if follow:
+            pos, rot = integrate(pos, rot, act.twist)
+        t += DT
+        if ex.done_seq == cmd.seq or ex.failed_seq == cmd.seq:
+            break
+    return ex, pos, rot, t, speeds
+
+
+def test_a_cartesian_move_ends_at_its_target_within_tolerance_and_speed():
+    pos0 = np.array([0.5, 0.1, 1.0])
+    target_rot = cv2.Rodrigues(np.array([0.0, 0.0, 0.6]))[0] @ DOWN
+    cmd = move_cmd(CommandKind.PREGRASP, pos0 + [0.2, -0.1, -0.15], target_rot, speed=0.2)
+    ex, pos, rot, t, speeds = run_move(cmd, pos0, DOWN)
+    assert ex.done_seq == 1 and ex.failed_seq == -1
+    dp, dr = pose_error(pos, rot, cmd.position, cmd.rotation)
+    assert np.linalg.norm(dp) < ex.config.position_tolerance
+    assert np.linalg.norm(dr) < ex.config.rotation_tolerance
+    assert max(speeds) <= 0.2 + 1e-9
+
+
+def test_a_move_that_makes_no_progress_fails_but_a_backoff_is_done_where_it_stops():
+    pos0 = np.array([0.5, 0.0, 1.0])
+    ex, _, _, t, _ = run_move(move_cmd(CommandKind.INSERT, pos0 + [0, 0, -0.05], DOWN), pos0, DOWN, follow=False)
+    assert ex.failed_seq == 1 and ex.done_seq == -1 and "no progress" in ex.message
+    assert t == pytest.approx(ex.config.stall_time, abs=3 * DT)
+    ex, _, _, _, _ = run_move(move_cmd(CommandKind.BACKOFF, pos0 + [0, 0, 0.1], DOWN), pos0, DOWN, follow=False)
+    assert ex.done_seq == 1 and ex.failed_seq == -1 and "short" in ex.message
+
+
+def test_a_bad_target_fails_at_once_without_motion():
+    ex = MotionExecutor()
+    act = ex.step(move_cmd(CommandKind.LIFT, [np.nan, 0, 0], DOWN), 0.0, np.zeros(3), DOWN)
+    assert ex.failed_seq == 1 and not np.any(act.twist)
+
+
+def test_no_pose_holds_still_and_then_fails():
+    ex = MotionExecutor()
+    cmd = move_cmd(CommandKind.INSERT, [0, 0, 0.5], DOWN)
+    t = 0.0
+    while ex.failed_seq != 1 and t < 5.0:
+        act = ex.step(cmd, t, None, None)
+        assert not np.any(act.twist)
+        t += DT
+    assert ex.failed_seq == 1
+
+
+def test_wrist_rotation_sends_the_target_once_and_is_done_when_the_wrist_is_there():
+    ex = MotionExecutor()
+    cmd = Command(CommandKind.ROTATE_WRIST, Stage.ORIENT, 3, wrist_angle=1.0)
+    act = ex.step(cmd, 0.0, wrist_angle=0.2)
+    assert act.wrist_target == 1.0
+    hold = Command(CommandKind.HOLD, Stage.ORIENT, 3)
+    assert ex.step(hold, 0.1, wrist_angle=0.6).wrist_target is None and ex.done_seq == -1
+    ex.step(hold, 0.2, wrist_angle=1.0 - 0.5 * ex.config.wrist_tolerance)
+    assert ex.done_seq == 3
+
+
+def test_gripper_goal_is_done_when_its_own_result_comes():
+    ex = MotionExecutor()
+    cmd = Command(CommandKind.CLOSE_GRIPPER, Stage.GRASP, 5)
+    act = ex.step(cmd, 0.0)
+    assert act.gripper_goal == (0.0, ex.config.close_effort, 5)
+    hold = Command(CommandKind.HOLD, Stage.GRASP, 5)
+    ex.step(hold, 0.1, gripper_result=GripperState(0.03, stalled=True, seq=4))  # an older goal's
+    assert ex.done_seq == -1
+    ex.step(hold, 0.2, gripper_result=GripperState(0.03, stalled=True, seq=5))
+    assert ex.done_seq == 5 and ex.gripper.stalled and ex.gripper.position == 0.03
+    ex2 = MotionExecutor()
+    ex2.step(cmd, 0.0)
+    ex2.step(hold, ex2.config.gripper_timeout + 0.1)
+    assert ex2.failed_seq == 5
+
+
+def test_stop_and_bad_twists():
+    ex = MotionExecutor()
+    assert ex.step(Command(CommandKind.STOP, Stage.SERVO), 0.0).stop
+    act = ex.step(Command(CommandKind.TWIST, Stage.SERVO, twist=np.array([0.1, 0, np.nan, 0, 0, 0])), 0.0)
+    assert not np.any(act.twist)
+    act = ex.step(Command(CommandKind.TWIST, Stage.SERVO, twist=np.array([0.01, 0, 0, 0, 0, 0])), 0.0)
+    assert act.twist[0] == 0.01
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.floats(-2, 2), min_size=3, max_size=3), st.lists(st.floats(-3, 3), min_size=3, max_size=3),
+       st.floats(0.01, 0.3))
+def test_cartesian_twist_is_capped_and_points_at_the_target(offset, rvec, speed):
+    pos = np.array([0.3, -0.2, 0.9])
+    rot = cv2.Rodrigues(np.array([0.3, -0.1, 0.2]))[0]
+    target = pos + np.array(offset)
+    target_rot = cv2.Rodrigues(np.array(rvec))[0]
+    cfg = MotionConfig()
+    tw = cartesian_twist(pos, rot, target, target_rot, speed, cfg.gain, cfg.max_angular)
+    assert np.linalg.norm(tw[:3]) <= speed + 1e-9 and np.linalg.norm(tw[3:]) <= cfg.max_angular + 1e-9
+    if np.linalg.norm(offset) > 1e-6:
+        assert float(np.dot(rot @ tw[:3], np.array(offset))) > 0  # toward the target
