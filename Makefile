@@ -26,14 +26,19 @@ APT_PACKAGES := ros-core ros-core-dev python3-rospy python3-roslaunch python3-ro
   python3-tf2-msgs python3-rosbag python3-dynamic-reconfigure \
   libdynamic-reconfigure-config-init-mutex-dev ros-message-generation ros-sensor-msgs \
   ros-geometry-msgs ros-std-msgs ros-std-srvs python3-std-srvs libvisp-dev pybind11-dev \
-  python3-dev python3-venv build-essential cmake libegl1 libgl1-mesa-dri
+  python3-dev python3-venv build-essential cmake libegl1 libgl1-mesa-dri ros-robot-state-publisher
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 # Run a command inside the built devel space (which also puts .venv/bin first on PATH).
 IN_ROS := source $(WS)/devel/setup.bash && export ROS_HOME=$${ROS_HOME:-$(WS)/ros_home} &&
 
 CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/* srv/* action/* cfg/* \
-  src/visp_servo/* scripts/* cmake/env-hooks/* test/rostest/*.test)
+  src/visp_servo/* scripts/* cmake/env-hooks/* test/rostest/*.test vendor/*/* vendor/*/msg/* \
+  vendor/*/action/*)
+# control_msgs (the GripperCommand action) is not packaged by Debian: vendor/control_msgs is built
+# in the workspace unless the system has it (a clean environment, so that this workspace's own
+# devel space cannot answer for the system).
+SYSTEM_CONTROL_MSGS = $(shell env -i $(SYSPY) -c 'import control_msgs.msg' >/dev/null 2>&1 && echo yes)
 
 .PHONY: help setup apt venv build demo test test-unit test-ros bench bench-ros evaluate holdout pictures clean
 
@@ -43,7 +48,7 @@ help:
 setup: $(STAMPS)/apt $(STAMPS)/venv $(WS)/.built
 
 apt: $(STAMPS)/apt
-$(STAMPS)/apt:
+$(STAMPS)/apt: Makefile
 	@mkdir -p $(STAMPS)
 	@if dpkg-query -W -f='$${Status}\n' $(APT_PACKAGES) 2>/dev/null | grep -vq 'install ok installed' \
 	    || [ "$$(dpkg-query -W -f='$${Status}\n' $(APT_PACKAGES) 2>/dev/null | wc -l)" -ne $(words $(APT_PACKAGES)) ]; then \
@@ -67,8 +72,12 @@ $(WS)/.built: $(STAMPS)/venv $(CATKIN_INPUTS)
 	@# build/): a link to the whole repository would be a loop that rosrun's `find -L` reports.
 	@[ ! -L $(WS)/src/fastorient ] || rm $(WS)/src/fastorient
 	@mkdir -p $(WS)/src/fastorient
-	@cd $(WS)/src/fastorient && find . -maxdepth 1 -xtype l -delete && \
-	  for f in $(ROOT)/* $(VENV); do n=$${f##*/}; [ "$$n" = build ] || ln -sfn "$$f" "$$n"; done
+	@# vendor/ holds other catkin packages: each gets its own link next to fastorient (below),
+	@# never one inside it (catkin would find it twice).
+	@cd $(WS)/src/fastorient && find . -maxdepth 1 -xtype l -delete && rm -f vendor && \
+	  for f in $(ROOT)/* $(VENV); do n=$${f##*/}; case "$$n" in build|vendor) ;; *) ln -sfn "$$f" "$$n";; esac; done
+	@if [ -n "$(SYSTEM_CONTROL_MSGS)" ]; then rm -f $(WS)/src/control_msgs; \
+	  else ln -sfn $(ROOT)/vendor/control_msgs $(WS)/src/control_msgs; fi
 	cd $(WS) && flock $(STAMPS)/build.lock env PATH=$(VENV)/bin:$$PATH catkin_make --force-cmake \
 	  -DPYTHON_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON > $(WS)/build.log 2>&1 \
 	  || { tail -n 60 $(WS)/build.log; exit 1; }

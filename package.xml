@@ -24,12 +24,15 @@
   <depend>actionlib_msgs</depend>
   <depend>std_srvs</depend>
   <depend>dynamic_reconfigure</depend>
+  <!-- the gripper's GripperCommand action (vendor/control_msgs when the system has none) -->
+  <depend>control_msgs</depend>
 
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

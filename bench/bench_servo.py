@@ -6,9 +6,10 @@ Prints figures only (no assertions):
     .venv/bin/python bench/bench_servo.py [--repeat N]
 
 The target is a 9 cm x 3 cm ellipse seen face-on; the step times are the median and the 95th
-percentile over N calls, with the angle held (3 features) and servoed (4 features), plus the
-moments alone (``measure``). The closed loop moves a simulated camera (10 Hz, gain 1) from
-35 cm with lateral and angular offsets to the 20 cm grasp distance.
+percentile over N calls of a step (the three features xn, yn, an; the wrist is held), with a
+uint8 and a bool mask, plus the moments alone (``measure``). The closed loop moves a simulated
+camera (10 Hz, gain 1) from 35 cm with a lateral offset to the 20 cm grasp distance; the target's
+angle in the image stays (the servo never rotates the camera).
 """
 import argparse
 import math
@@ -56,27 +57,25 @@ def main():
           f"mask {WIDTH}x{HEIGHT}, target {int((mask > 0).sum())} px")
     for label, fn in (("measure (moments only)", lambda: servo.measure(mask)),
                       ("step, wrist held (xn, yn, an)", lambda: servo.step(mask)),
-                      ("step, angle servoed (+alpha)", lambda: servo.step(mask, desired_alpha=-0.3)),
                       ("step, bool mask (converted)", lambda: servo.step(mask > 0))):
         median, p95 = timed(fn, args.repeat)
         print(f"  {label:32s} median {median:6.2f} ms   p95 {p95:6.2f} ms")
 
     # Closed loop on the ideal face-on geometry: the camera moves by the twist each 0.1 s.
     loop = VispMomentServo.from_k(K, WIDTH, HEIGHT, desired, 0.2, gain=1.0, max_linear=0.1, max_angular=0.5)
-    tx, ty, tz, angle, target = 0.04, -0.03, 0.35, 0.2, 0.5
+    tx, ty, tz, angle = 0.04, -0.03, 0.35, 0.2
     for step in range(1, 301):
-        command = loop.step(render(tx, ty, tz, angle), object_angle=target)
+        command = loop.step(render(tx, ty, tz, angle))
         if command.converged:
             break
-        vx, vy, vz, _, _, wz = command.twist * 0.1
-        # Face-on target: a camera move (vx, vy, vz) shifts it by minus that in the camera frame;
-        # a turn wz about the optical axis turns it on screen by +wz (image y down).
-        tx, ty, tz, angle = tx - vx, ty - vy, tz - vz, angle + wz
-        cz, sz = math.cos(-wz), math.sin(-wz)
-        tx, ty = cz * tx - sz * ty, sz * tx + cz * ty
-    print(f"closed loop 35 cm -> 20 cm, offset (4, -3) cm, angle 0.2 -> 0.5 rad: converged={command.converged} "
-          f"after {step} steps ({step * 0.1:.1f} s at 10 Hz); final depth {tz * 100:.2f} cm, "
-          f"offset ({tx * 1000:.1f}, {ty * 1000:.1f}) mm, angle {angle:.3f} rad")
+        vx, vy, vz = command.twist[:3] * 0.1
+        # Face-on target: a camera move (vx, vy, vz) shifts it by minus that in the camera frame
+        # (the twist has no rotation).
+        tx, ty, tz = tx - vx, ty - vy, tz - vz
+    print(f"closed loop 35 cm -> 20 cm, offset (4, -3) cm, angle {angle} rad held: "
+          f"converged={command.converged} after {step} steps ({step * 0.1:.1f} s at 10 Hz); final depth "
+          f"{tz * 100:.2f} cm, offset ({tx * 1000:.1f}, {ty * 1000:.1f}) mm, measured angle "
+          f"{command.object_angle:.3f} rad")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,10 @@
 """Benchmark of the simulator: wrist camera frame rate per renderer, physics rate vs real time.
 
 Run: ``python bench/bench_sim.py [--frames 30]``. Prints, for TinyRenderer and the EGL plugin,
-the milliseconds per 640x480 wrist frame (RGB, a real render each time, as while the arm moves) in the default scene and in the cluttered open-lab scene, and how many times faster than
-real time the 240 Hz physics runs with the arm holding its pose.
+the milliseconds per 640x480 wrist frame (RGB, a real render each time, as while the arm moves)
+in the default scene and in the cluttered open-lab scene, and how many times faster than real
+time the physics (``fastorient.sim.physics.PHYSICS_RATE``, 240 Hz) runs with the arm holding
+its pose.
 """
 from __future__ import annotations
 
@@ -10,7 +12,8 @@ import argparse
 import statistics
 import time
 
-from fastorient.sim.world import TIME_STEP, SimWorld
+from fastorient.sim.physics import PHYSICS_RATE, TIME_STEP
+from fastorient.sim.world import SimWorld
 
 SCENES = (("banana", "beige", "top"), ("red_bottle", "open_lab", "angulated"),
           ("red_tool", "desk", "lateral"))
@@ -42,11 +45,11 @@ def bench_renderer(renderer: str, frames: int) -> None:
             print(f"{renderer:5s} {background:8s} {approach:9s} 640x480 wrist frame: "
                   f"median {ms:6.1f} ms  ({1000 / ms:5.1f} fps), max {max(times) * 1000:6.1f} ms")
         world.reset("banana", "beige", "top", seed=0)
-        n = 2400
+        n = int(round(10 * PHYSICS_RATE))  # 10 simulated seconds
         t0 = time.perf_counter()
         world.step(n)
         wall = time.perf_counter() - t0
-        print(f"{renderer:5s} physics: {n} steps of 1/240 s in {wall * 1000:.0f} ms = "
+        print(f"{renderer:5s} physics: {n} steps of 1/{PHYSICS_RATE:g} s in {wall * 1000:.0f} ms = "
               f"{n * TIME_STEP / wall:.0f}x real time ({wall / n * 1e6:.0f} us/step)")
         t0 = time.perf_counter()
         world.move_along_approach(1.0)

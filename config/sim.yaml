@@ -4,40 +4,68 @@
 # and win over it. Uncomment a line to change it; the values shown are the defaults.
 
 sim_node:
+  # The stand-in for ur_robot_driver (joint_group_vel_controller/command, joint_states) and the
+  # gripper driver (gripper_controller/gripper_cmd); the scene is set by the launch file's args.
+  # object: banana            # the target object
+  # background: beige         # beige | white | dark | desk | open_lab
+  # approach: top             # top | lateral | angulated | variable
+  # yaw: ""                   # [rad] the object's yaw; "" = drawn from the seed
+  # seed: 0                   # places the object and the clutter
+  # gui: false                # open PyBullet's window
   renderer: auto             # auto | tiny | egl: auto loads the eglRenderer plugin when it draws
-  # state_rate: 50.0         # [Hz] joint_states and tf
-  # lockstep: false          # true: simulated time advances only through the `step` service
-  # publish_clock: false     # publish /clock (always on in lock-step)
-  # twist_timeout: 0.5       # [s, simulated] a twist older than this stops the arm
-  # max_twist_linear: 0.5    # [m/s] faster camera twists are refused, no motion
-  # max_twist_angular: 2.0   # [rad/s]
-  # twist_period: 4          # physics steps per twist update (the Jacobian is recomputed)
-  # camera_frame: wrist_camera_optical_frame
+  # camera_rate: 15.0         # [Hz] wrist camera (simulated time)
+  # state_rate: 50.0          # [Hz] joint_states, tf world -> target_object, gripper feedback
+  # real_time_factor: 1.0     # simulated s per wall s; 0 = as fast as it goes
+  # lockstep: false           # true: simulated time advances only through the `step` service
+  # publish_clock: false      # publish /clock (always on in lock-step)
+  # command_timeout: 0.5      # [s, simulated] an older velocity command stops the arm (the
+  #                           #   stand-in's own safety net; ur_robot_driver holds the last one)
+  # gripper_tolerance: 0.002  # [m] a gripper goal is reached this close to its gap
+  # gripper_stall_speed: 0.01  # [m/s] the gap changing slower than this is not moving
+  # gripper_stall_steps: 12   # physics steps not moving before the goal ends stalled
+  # gripper_timeout: 3.0      # [s, simulated] a gripper goal that neither reaches nor stalls ends
+  # evaluation_services: true  # false: no reset_scene, get_ground_truth, motion, stop,
+  #                           #   hide_object, step (tf world -> target_object stays)
+  # camera_frame: wrist_camera_optical_frame  # the image's frame_id
   # base_frame: base_link
   # world_frame: world
-  # object_frame: target_object
+  # object_frame: target_object  # the target's true pose (scoring only)
+  # service_timeout: 60.0     # [s, wall] a service waits this long for the simulation thread
 
 grasp_supervisor:
+  # The grasp through the robot interface only (camera_twist and wrist_command to
+  # arm_bridge_node, the gripper action, joint_states, tf); bringup_sim.launch sets surface_z
+  # from its table_height arg and timeout from grasp_timeout.
   n_frames: 15               # ORIENT: frames in the estimate (the paper's 15)
-  # rate: 20.0               # [Hz] supervisor ticks
-  # info_timeout: 5.0        # [s] wait for camera_info and joint_states at a goal's start
-  # reach_depth: 0.2         # [m] where REACH stops (the paper: about 20 cm)
-  # approach_start_depth: 0.35  # [m] the paper's start, about 35 cm from the object
+  # rate: 50.0               # [Hz] supervisor ticks (the arm bridge's watchdog is 0.1 s)
+  # info_timeout: 5.0        # [s] wait for camera_info, joint_states, tf and the gripper at a goal's start
+  # camera_frame: wrist_camera_optical_frame
+  # world_frame: world       # the frame of surface_z
+  # gripper_action: gripper_controller/gripper_cmd  # control_msgs/GripperCommand action
+  # servo_enable_service: servo_node/enable  # switched off while a goal runs; "" = none
+  # retry_backoff: 0.1       # [m] nothing in view: back off along the optical axis once and look again
+  # object_centre_height: 0.02  # [m] a lying object's centre above the table (distance from the table plane)
+  # default_depth: 0.25      # [m] camera-to-object distance when the pose or the table is unknown
   # grasp_depth: 0.055       # [m] camera-to-object distance at which the fingers close
-  # lift_height: 0.1         # [m] LIFT raises the object this far
-  # lift_success: 0.8        # VERIFY: held and lifted at least this share of lift_height
-  # servo_gain: 2.5          # ViSP vpServo gain (lambda)
+  # table_margin: 0.002      # [m] the gripper stays this far above the table in the final approach
+  # pregrasp_speed: 0.2      # [m/s] Cartesian moves: back off and top-down pre-grasp
+  # insert_speed: 0.15       # [m/s] the final approach
+  # lift_speed: 0.1          # [m/s]
+  # lift_height: 0.1         # [m] LIFT raises the gripper this far
+  # lift_success: 0.8        # VERIFY: the camera rose at least this share of lift_height (tf)
+  # hold_min_gap: 0.002      # [m] the gripper stalled wider than this: it holds the object
+  # servo_gain: 2.5          # ViSP vpServo gain (lambda), the servo's defaults (ServoConfig)
   # servo_max_linear: 0.15   # [m/s] twist caps
   # servo_max_angular: 0.5   # [rad/s]
   # servo_position_tolerance: 0.003  # [m, normalized features] converged below this error
   # servo_max_steps: 60      # SERVO gives up after this many steps
   # lost_frames: 5           # target missing this many frames in a row: abort, zero twist
+  # servo_twist_hold: 0.25   # [s] the last servo twist is kept this long between frames
   # stale_after: 0.5         # [s] a frame older than this is not used
   # stale_timeout: 2.0       # [s] no fresh frame for this long: abort
   # target_max_range: 0.55   # [m] targets only where a pixel's ray meets the table this close
-  # refine_frames: 5         # the second look from above after a tilted approach
-  # timeout_reach: 15.0      # [s] per-stage limits (ORIENT's clock stops while it waits for frames)
-  # timeout_orient: 10.0
+  # refine_frames: 5         # the second look from above after a tilted view
+  # timeout_orient: 15.0     # [s] per-stage limits (ORIENT's clock stops while it waits for frames)
   # timeout_servo: 20.0
   # timeout_grasp: 15.0
   # timeout_lift: 10.0

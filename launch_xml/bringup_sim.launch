@@ -1,29 +1,42 @@
-<!-- The whole automatic grasp in simulation:
-       sim_node          PyBullet UR10 + gripper + wrist camera: wrist_camera/*, joint_states, tf,
-                         camera_twist, reset_scene, get_ground_truth, motion, stop
-       fastorient_node   (fastorient.launch, namespace fastorient) on wrist_camera/image_raw:
-                         fastorient/orientation, fastorient/debug_image, fastorient/estimate
-       servo_node        ViSP moment servo (off until servo_node/enable; the supervisor keeps it
-                         off while it grasps)
-       grasp_supervisor  the `grasp` action: REACH -> ORIENT -> SERVO -> GRASP -> LIFT -> VERIFY
+<!-- The whole automatic grasp in simulation, with the nodes a real arm runs (bringup_ur.launch)
+     and sim_node in the place of ur_robot_driver, the gripper driver and the webcam:
+       sim_node               PyBullet UR10 + gripper + wrist camera: joint_states,
+                              joint_group_vel_controller/command, gripper_controller/gripper_cmd
+                              (control_msgs/GripperCommand), wrist_camera/*, tf world -> base_link
+                              and world -> target_object (truth, for scoring only); with
+                              evaluation_services: reset_scene, get_ground_truth, hide_object, stop,
+                              step, motion (the evaluation's scripted approach)
+       robot_state_publisher  robot_description (urdf/ur10_gripper.urdf) + joint_states -> tf
+       arm_bridge_node        camera_twist, wrist_command -> joint velocities (damped least squares)
+       fastorient_node        (namespace fastorient) on wrist_camera/image_raw
+       servo_node             ViSP moment servo (off until servo_node/enable)
+       grasp_supervisor       the `grasp` action: ORIENT -> SERVO -> GRASP -> LIFT -> VERIFY from
+                              wherever the camera is, through the robot interface only
      roslaunch fastorient bringup_sim.launch object:=red_bottle background:=white approach:=angulated
      then: rostopic pub -1 /grasp/goal fastorient/GraspActionGoal '{}'   (or an actionlib client) -->
 <launch>
   <arg name="object" default="banana" doc="banana, orange, red_bottle, blue_mug, red_tool, pen, ..."/>
   <arg name="background" default="beige" doc="beige, white, dark, desk, open_lab"/>
-  <arg name="approach" default="top" doc="top, lateral, angulated, variable"/>
+  <arg name="approach" default="top" doc="top, lateral, angulated, variable: where the camera starts (35 cm out)"/>
   <arg name="yaw" default="" doc="[rad] object yaw; empty = drawn from the seed"/>
-  <arg name="seed" default="0"/>
+  <arg name="seed" default="0" doc="places the object and the clutter"/>
   <arg name="gui" default="false" doc="PyBullet's own window (TinyRenderer for the camera)"/>
   <arg name="real_time_factor" default="1.0" doc="physics speed; 0 = as fast as possible"/>
   <arg name="camera_rate" default="15" doc="[Hz] wrist camera in simulated time"/>
+  <arg name="evaluation_services" default="true"
+       doc="sim_node's simulator-only services (reset, truth, hide, step, motion); false = only what a real arm offers"/>
+  <arg name="table_height" default="0.74" doc="[m] the table top's z in the world frame (the simulated table's)"/>
   <arg name="mode" default="improved" doc="FastOrient mode: improved or paper"/>
   <arg name="config" default="$(find fastorient)/config/fastorient.yaml" doc="FastOrient parameters"/>
   <arg name="sim_config" default="$(find fastorient)/config/sim.yaml" doc="sim_node and grasp_supervisor parameters"/>
+  <arg name="bridge_config" default="$(find fastorient)/config/arm_bridge.yaml" doc="arm_bridge_node parameters"/>
   <arg name="grasp_timeout" default="60" doc="[s] whole-grasp limit"/>
+  <arg name="teleop" default="false" doc="also start joystick teleoperation (teleop_joy.launch)"/>
+  <arg name="joy_device" default="" doc="with teleop: /dev/input/eventN, jsN, a name substring, '' = first gamepad"/>
   <arg name="debug" default="false" doc="image_view windows on the wrist camera and FastOrient's overlay"/>
 
   <rosparam command="load" file="$(arg sim_config)"/>
+  <param name="robot_description" textfile="$(find fastorient)/urdf/ur10_gripper.urdf"/>
 
   <node pkg="fastorient" type="sim_node" name="sim_node" output="screen" required="true">
     <param name="object" value="$(arg object)"/>
@@ -34,6 +47,15 @@
     <param name="gui" value="$(arg gui)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)" type="double"/>
     <param name="camera_rate" value="$(arg camera_rate)" type="double"/>
+    <param name="evaluation_services" value="$(arg evaluation_services)"/>
+  </node>
+
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <param name="publish_frequency" value="50.0"/>
+  </node>
+
+  <node pkg="fastorient" type="arm_bridge_node" name="arm_bridge_node" output="screen">
+    <rosparam command="load" file="$(arg bridge_config)"/>
   </node>
 
   <include file="$(find fastorient)/launch_xml/fastorient.launch">
@@ -53,8 +75,13 @@
     <rosparam command="load" file="$(arg config)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="timeout" value="$(arg grasp_timeout)" type="double"/>
+    <param name="surface_z" value="$(arg table_height)" type="double"/>
     <param name="servo_enable_service" value="servo_node/enable"/>
   </node>
+
+  <include if="$(arg teleop)" file="$(find fastorient)/launch_xml/teleop_joy.launch">
+    <arg name="device" value="$(arg joy_device)"/>
+  </include>
 
   <group if="$(arg debug)">
     <node pkg="image_view" type="image_view" name="wrist_view">

@@ -462,26 +462,38 @@
 <limit lower="0" upper="0.07" velocity="0.15" effort="60.0"/>
 <dynamics damping="0.5" friction="0.0"/>
 </joint>
-<link name="camera_link">
+<link name="wrist_camera_link">
 <inertial>
 <origin xyz="0 0 0" rpy="0 0 0"/>
-<mass value="0.01"/>
-<inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="4e-07"/>
+<mass value="0.009000000000000001"/>
+<inertia ixx="3.6e-07" ixy="0" ixz="0" iyy="3.6e-07" iyz="0" izz="3.6e-07"/>
 </inertial>
 <visual>
-<origin xyz="0 0 -0.0075" rpy="0 0 0"/>
+<origin xyz="-0.0075 0 0" rpy="0 0 0"/>
 <geometry>
-<box size="0.03 0.02 0.015"/>
+<box size="0.015 0.03 0.02"/>
 </geometry>
 <material name="c0.08_0.08_0.08_1">
 <color rgba="0.08 0.08 0.08 1"/>
 </material>
 </visual>
 </link>
-<joint name="camera_joint" type="fixed">
+<joint name="wrist_camera_joint" type="fixed">
 <parent link="gripper_base_link"/>
-<child link="camera_link"/>
-<origin xyz="0 0 0.11" rpy="0 0 0"/>
+<child link="wrist_camera_link"/>
+<origin xyz="0 0 0.11" rpy="1.57079632679 -1.57079632679 0"/>
+</joint>
+<link name="wrist_camera_optical_frame">
+<inertial>
+<origin xyz="0 0 0" rpy="0 0 0"/>
+<mass value="0.001"/>
+<inertia ixx="4e-08" ixy="0" ixz="0" iyy="4e-08" iyz="0" izz="4e-08"/>
+</inertial>
+</link>
+<joint name="wrist_camera_optical_joint" type="fixed">
+<parent link="wrist_camera_link"/>
+<child link="wrist_camera_optical_frame"/>
+<origin xyz="0 0 0" rpy="-1.57079632679 0 -1.57079632679"/>
 </joint>
 <link name="tcp_link">
 <inertial>

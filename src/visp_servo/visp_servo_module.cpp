@@ -4,11 +4,12 @@
 // features of the FastOrient target's mask, as in ViSP's servoMoment examples:
 //   - vpFeatureMomentGravityCenterNormalized (xn, yn): the object's centre (times an), driven to 0;
 //   - vpFeatureMomentAreaNormalized (an = Z* sqrt(a*/a)): driven to Z*, i.e. the image area a*
-//     that means grasp distance;
-//   - vpFeatureMomentAlpha (alpha): the in-plane orientation, either servoed to the angle
-//     FastOrient chose or left out (the wrist is held: wz = 0).
-// The control law, the interaction matrices and their pseudo-inverse are all ViSP's; this file
-// only builds the moment objects, keeps the desired state and converts to and from numpy.
+//     that means grasp distance.
+// The servo moves the camera with the three translations only: the rotation about the optical
+// axis is the wrist rules' business (they turn wrist_3 before the servo starts), so the wrist is
+// held (wx = wy = wz = 0). The in-plane angle alpha is measured (vpMomentAlpha) and reported,
+// never servoed. The control law (current interaction matrix, pseudo-inverse) is ViSP's; this
+// file only builds the moment objects, keeps the desired state and converts to and from numpy.
 //
 // Conventions are ViSP's: normalized image coordinates x = (u - u0) / px (right),
 // y = (v - v0) / py (down), camera z forward; the twist (vx, vy, vz, wx, wy, wz) is the camera's
@@ -23,7 +24,6 @@
 #include <visp3/core/vpConfig.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpImage.h>
-#include <visp3/core/vpMath.h>
 #include <visp3/core/vpMomentAlpha.h>
 #include <visp3/core/vpMomentAreaNormalized.h>
 #include <visp3/core/vpMomentCentered.h>
@@ -32,14 +32,12 @@
 #include <visp3/core/vpMomentGravityCenterNormalized.h>
 #include <visp3/core/vpMomentObject.h>
 #include <visp3/core/vpPoint.h>
-#include <visp3/visual_features/vpFeatureMomentAlpha.h>
 #include <visp3/visual_features/vpFeatureMomentAreaNormalized.h>
 #include <visp3/visual_features/vpFeatureMomentGravityCenterNormalized.h>
-#include <visp3/vs/vpAdaptiveGain.h>
 #include <visp3/vs/vpServo.h>
 
-#include <array>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -61,10 +59,11 @@ namespace py = pybind11;
 
 namespace {
 
-// vpFeatureMomentAlpha needs third-order centred moments; its documentation asks for order 4.
+// Order of the moment objects: the features need 2 (dense objects); the measured angle
+// (vpMomentAlpha) looks at third-order centred moments. Kept at 4 as it has always been.
 constexpr unsigned int kMomentOrder = 4;
-// Vertices of the synthetic ellipse that stands for the desired object (a multiple of 4 keeps
-// its centre and principal axes exact).
+// Vertices of the synthetic disc that stands for the desired object (a multiple of 4 keeps its
+// centre exact).
 constexpr int kDesiredPolygonVertices = 32;
 
 // Runs OpenMP regions started by this thread on one thread, for the scope's lifetime; the
@@ -80,30 +79,24 @@ class SerialOpenMP {
 #endif
 };
 
-// Wrap an angle into [-pi/2, pi/2): an object's long axis, and so a parallel gripper's grasp,
-// is the same after half a turn.
+// Wrap an axis angle into (-pi/2, pi/2]: an object's long axis, and so a parallel gripper's
+// grasp, is the same after half a turn. Exactly fastorient.vision.axial.wrap_axial (the project's
+// convention, MATLAB regionprops' Orientation): a + pi floor((pi/2 - a) / pi), then one half turn
+// more when rounding left the result an ulp outside the range; +pi/2 stays, -pi/2 becomes +pi/2;
+// non-finite input gives NaN.
 double wrap_axial(double angle) {
-  double a = std::fmod(angle + M_PI / 2.0, M_PI);
-  if (a < 0) a += M_PI;
-  return a - M_PI / 2.0;
+  if (!std::isfinite(angle)) return std::numeric_limits<double>::quiet_NaN();
+  const double half_pi = M_PI / 2.0;
+  double a = angle + M_PI * std::floor((half_pi - angle) / M_PI);
+  if (a > half_pi)
+    a -= M_PI;
+  else if (a <= -half_pi)
+    a += M_PI;
+  return a;
 }
 
-// vpFeatureMomentAlpha with an axial error. ViSP's own error wraps into [-pi, pi], which is
-// right for its non-symmetric alpha; our alpha is the reference (principal-axis) one, defined
-// modulo pi, so the error must take the shorter of the two ways round, never a half turn.
-class AxialFeatureMomentAlpha : public vpFeatureMomentAlpha {
- public:
-  using vpFeatureMomentAlpha::vpFeatureMomentAlpha;
-
-  vpColVector error(const vpBasicFeature &s_star, unsigned int /*select*/ = FEATURE_ALL) override {
-    vpColVector e(1);
-    e[0] = wrap_axial(s[0] - s_star[0]);
-    return e;
-  }
-};
-
-// The moments and the three features of one object (current or desired), linked in ViSP's
-// moment database. Non-copyable: the database and the features keep references to members.
+// The moments and the two features of one object (current or desired), linked in ViSP's moment
+// database. Non-copyable: the database and the features keep references to members.
 struct MomentFeatures {
   vpMomentDatabase db;
   vpMomentGravityCenter g;
@@ -113,10 +106,9 @@ struct MomentFeatures {
   vpMomentAlpha alpha;  // default constructed = reference alpha in [-pi/2, pi/2]
   vpFeatureMomentGravityCenterNormalized f_gn;
   vpFeatureMomentAreaNormalized f_an;
-  AxialFeatureMomentAlpha f_alpha;
 
   MomentFeatures(double a_star, double z_star)
-      : an(a_star, z_star), f_gn(db, 0.0, 0.0, 1.0), f_an(db, 0.0, 0.0, 1.0), f_alpha(db, 0.0, 0.0, 1.0) {
+      : an(a_star, z_star), f_gn(db, 0.0, 0.0, 1.0), f_an(db, 0.0, 0.0, 1.0) {
     g.linkTo(db);
     mc.linkTo(db);
     an.linkTo(db);
@@ -126,19 +118,21 @@ struct MomentFeatures {
   MomentFeatures(const MomentFeatures &) = delete;
   MomentFeatures &operator=(const MomentFeatures &) = delete;
 
-  // Compute the moments in dependency order (vpMomentCommon's order), then the features for the
-  // plane 1/Z = A x + B y + C. The alpha feature's interaction matrix divides by
-  // (mu20 - mu02)^2 + 4 mu11^2, so it is only updated when asked (elongated objects).
-  void update(vpMomentObject &obj, double A, double B, double C, bool with_alpha) {
+  // Compute the moments in dependency order (vpMomentCommon's order).
+  void update_moments(vpMomentObject &obj) {
     db.updateAll(obj);
     g.compute();
     mc.compute();
     an.compute();
     gn.compute();
     alpha.compute();
+  }
+
+  // The features (values and interaction matrices) for the plane 1/Z = A x + B y + C, from the
+  // moments of the last update_moments().
+  void update_features(double A, double B, double C) {
     f_gn.update(A, B, C);
     f_an.update(A, B, C);
-    if (with_alpha) f_alpha.update(A, B, C);
   }
 
   // Major/minor axis ratio from the centred second-order moments (1 for a disc).
@@ -150,13 +144,6 @@ struct MomentFeatures {
     return std::sqrt(l1 / l2);
   }
 };
-
-vpServo::vpServoIteractionMatrixType parse_interaction(const std::string &name) {
-  if (name == "current") return vpServo::CURRENT;
-  if (name == "mean") return vpServo::MEAN;
-  if (name == "desired") return vpServo::DESIRED;
-  throw std::invalid_argument("interaction must be 'current', 'mean' or 'desired', got '" + name + "'");
-}
 
 void require_positive(double value, const char *name) {
   if (!std::isfinite(value) || value <= 0.0) {
@@ -183,9 +170,8 @@ struct Measurement {
 // The result of one servo step.
 struct StepResult {
   std::vector<double> twist;  // (vx, vy, vz, wx, wy, wz), camera frame, m/s and rad/s
-  std::vector<double> error;  // (xn - xn*, yn - yn*, an - an*, alpha - alpha*); alpha 0 if held
-  double error_norm = 0;      // Euclidean norm of the error vector vpServo used
-  bool alpha_servoed = false; // alpha was a feature of this step
+  std::vector<double> error;  // (xn - xn*, yn - yn*, an - an*)
+  double error_norm = 0;      // Euclidean norm of the error vector
   unsigned int rank = 0;      // rank of the task Jacobian
   Measurement features;
 };
@@ -193,43 +179,28 @@ struct StepResult {
 class MomentServo {
  public:
   MomentServo(double px, double py, double u0, double v0, unsigned int width, unsigned int height,
-              double desired_area_px, double desired_depth, double lambda_,
-              std::optional<std::array<double, 3>> adaptive_gain, const std::string &interaction,
-              std::array<int, 6> dof, unsigned int threshold, double min_area_px, double min_elongation)
+              double desired_area_px, double desired_depth, double lambda_, unsigned int threshold,
+              double min_area_px)
       : cam_(px, py, u0, v0), width_(width), height_(height), threshold_(threshold),
-        min_area_px_(min_area_px), min_elongation_(min_elongation),
-        interaction_(parse_interaction(interaction)),
-        current_(1.0, 1.0), desired_(1.0, 1.0) {
+        min_area_px_(min_area_px), current_(1.0, 1.0), desired_(1.0, 1.0) {
     require_positive(px, "px");
     require_positive(py, "py");
     if (!std::isfinite(u0) || !std::isfinite(v0)) throw std::invalid_argument("u0 and v0 must be finite");
     if (width == 0 || height == 0) throw std::invalid_argument("width and height must be positive");
     if (threshold > 254) throw std::invalid_argument("threshold must be in [0, 254]");
     if (!std::isfinite(min_area_px) || min_area_px < 1.0) throw std::invalid_argument("min_area_px must be >= 1");
-    if (!std::isfinite(min_elongation) || min_elongation < 1.0)
-      throw std::invalid_argument("min_elongation must be >= 1");
-    bool any_translation = false;
-    for (int i = 0; i < 6; ++i) {
-      if (dof[i] != 0 && dof[i] != 1) throw std::invalid_argument("dof must hold six 0/1 flags");
-      if (i < 3 && dof[i]) any_translation = true;
-    }
-    if (!any_translation) throw std::invalid_argument("dof must free at least one translation");
     set_desired(desired_area_px, desired_depth);
-    set_gain(lambda_, adaptive_gain);
+    set_gain(lambda_);
 
-    // The same feature objects serve both tasks: vpServo keeps pointers, and owns none of them.
-    vpColVector full_dof(6), hold_dof(6);
-    for (int i = 0; i < 6; ++i) full_dof[i] = hold_dof[i] = dof[i];
-    hold_dof[5] = 0.0;  // holding the wrist angle: no rotation about the optical axis
-    for (vpServo *task : {&task_hold_, &task_alpha_}) {
-      task->setServo(vpServo::EYEINHAND_CAMERA);
-      task->setInteractionMatrixType(interaction_, vpServo::PSEUDO_INVERSE);
-      task->addFeature(current_.f_gn, desired_.f_gn);
-      task->addFeature(current_.f_an, desired_.f_an);
-    }
-    task_alpha_.addFeature(current_.f_alpha, desired_.f_alpha);
-    task_hold_.setCameraDoF(hold_dof);
-    task_alpha_.setCameraDoF(full_dof);
+    // vpServo keeps pointers to the features and owns none of them.
+    task_.setServo(vpServo::EYEINHAND_CAMERA);
+    task_.setInteractionMatrixType(vpServo::CURRENT, vpServo::PSEUDO_INVERSE);
+    task_.addFeature(current_.f_gn, desired_.f_gn);
+    task_.addFeature(current_.f_an, desired_.f_an);
+    // The three translations; the wrist is held (no rotation at all).
+    vpColVector dof(6, 0.0);
+    dof[0] = dof[1] = dof[2] = 1.0;
+    task_.setCameraDoF(dof);
   }
 
   void set_desired(double desired_area_px, double desired_depth) {
@@ -244,20 +215,17 @@ class MomentServo {
       m->an.setDesiredArea(a_star);
       m->an.setDesiredDepth(desired_depth);
     }
+    // The desired object: a disc of area a* centred on the optical axis, so that xn* = yn* = 0
+    // and an* = Z*. Its shape and angle do not matter with the current interaction matrix.
+    desired_disc(desired_object_);
+    desired_.update_moments(desired_object_);
+    desired_.update_features(0.0, 0.0, 1.0 / desired_depth_);
   }
 
-  void set_gain(double lambda_, std::optional<std::array<double, 3>> adaptive_gain) {
+  void set_gain(double lambda_) {
+    require_positive(lambda_, "lambda_");
     std::lock_guard<std::mutex> lock(mutex_);
-    if (adaptive_gain) {
-      const auto &g = *adaptive_gain;
-      require_positive(g[0], "adaptive_gain[0] (gain at zero)");
-      require_positive(g[1], "adaptive_gain[1] (gain at infinity)");
-      require_positive(g[2], "adaptive_gain[2] (slope at zero)");
-      for (vpServo *task : {&task_hold_, &task_alpha_}) task->setLambda(g[0], g[1], g[2]);
-    } else {
-      require_positive(lambda_, "lambda_");
-      for (vpServo *task : {&task_hold_, &task_alpha_}) task->setLambda(lambda_);
-    }
+    task_.setLambda(lambda_);
   }
 
   // Moments of the mask without servoing: for the supervisor's bookkeeping and for tests.
@@ -267,14 +235,13 @@ class MomentServo {
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(mutex_);
     compute_object(image, threshold, object_);
-    current_.update(object_, 0.0, 0.0, 1.0 / desired_depth_, false);
+    current_.update_moments(object_);
     return measurement();
   }
 
-  StepResult step(const py::array &mask, std::optional<double> desired_alpha, std::optional<double> depth) {
+  StepResult step(const py::array &mask, std::optional<double> depth) {
     auto image = checked_mask(mask);
     const unsigned char threshold = mask_threshold(mask);
-    if (desired_alpha && !std::isfinite(*desired_alpha)) throw std::invalid_argument("desired_alpha must be finite");
     if (depth) require_positive(*depth, "depth");
 
     py::gil_scoped_release release;
@@ -283,42 +250,18 @@ class MomentServo {
 
     // The plane of the object, 1/Z = C (fronto-parallel). Without a measured depth, an itself is
     // the depth estimate: an = Z* sqrt(a*/a) is exact for a planar object parallel to the image.
-    current_.update(object_, 0.0, 0.0, 1.0 / desired_depth_, false);
+    current_.update_moments(object_);
     const double z = depth ? *depth : current_.an.get()[0];
-    const double elongation = current_.elongation();
-    const bool with_alpha = desired_alpha.has_value() && elongation >= min_elongation_;
-    current_.update(object_, 0.0, 0.0, 1.0 / z, with_alpha);
+    current_.update_features(0.0, 0.0, 1.0 / z);
 
-    // The desired object: centred, with area a*, at the chosen angle, with the current object's
-    // elongation (its shape only matters for the 'mean' and 'desired' interaction matrices).
-    const double target = desired_alpha ? wrap_axial(*desired_alpha) : current_.alpha.get();
-    const double ratio = std::min(std::max(elongation, 1.2), 20.0);
-    // ViSP's polygon moments would cost most of a step (0.8 ms for 64 vertices), so the desired
-    // object is rebuilt only when it changes: exactly for a servoed angle, loosely when the angle
-    // only shapes the 'mean'/'desired' interaction matrices.
-    const double angle_tolerance = with_alpha ? 0.0 : vpMath::rad(2.0);
-    if (!desired_valid_ || std::fabs(wrap_axial(target - desired_target_)) > angle_tolerance ||
-        std::fabs(ratio / desired_ratio_ - 1.0) > 0.1 || desired_area_px_ != desired_built_area_px_) {
-      desired_ellipse(target, ratio, desired_object_);
-      desired_target_ = target;
-      desired_ratio_ = ratio;
-      desired_built_area_px_ = desired_area_px_;
-      desired_valid_ = true;
-    }
-    desired_.update(desired_object_, 0.0, 0.0, 1.0 / desired_depth_, with_alpha);
-
-    vpServo &task = with_alpha ? task_alpha_ : task_hold_;
-    const vpColVector v = task.computeControlLaw();
-    const vpColVector e = task.getError();
+    const vpColVector v = task_.computeControlLaw();
+    const vpColVector e = task_.getError();
 
     StepResult result;
     result.twist.assign(v.data, v.data + v.size());
-    result.error = {e[0], e[1], e[2], 0.0};
-    if (with_alpha) result.error[3] = e[3];
-    else if (desired_alpha) result.error[3] = wrap_axial(current_.alpha.get() - target);
+    result.error.assign(e.data, e.data + e.size());
     result.error_norm = e.frobeniusNorm();
-    result.alpha_servoed = with_alpha;
-    result.rank = task.getTaskRank();
+    result.rank = task_.getTaskRank();
     result.features = measurement();
     for (double x : result.twist)
       if (!std::isfinite(x)) throw std::runtime_error("ViSP returned a non-finite twist (degenerate mask?)");
@@ -408,24 +351,20 @@ class MomentServo {
     }
   }
 
-  // A dense polygon approximating an ellipse of area a* centred on the optical axis, major axis
-  // at angle alpha (ViSP's convention), with the given axis ratio.
-  void desired_ellipse(double alpha, double ratio, vpMomentObject &obj) const {
+  // A dense polygon approximating a disc of area a* centred on the optical axis.
+  void desired_disc(vpMomentObject &obj) const {
     const double a_star = current_.an.getDesiredArea();
-    // The inscribed N-gon of semi-axes (a, b) has area (N/2) a b sin(2 pi / N).
+    // The inscribed N-gon of radius r has area (N/2) r^2 sin(2 pi / N).
     const double n = kDesiredPolygonVertices;
-    const double ab = a_star / (0.5 * n * std::sin(2.0 * M_PI / n));
-    const double a = std::sqrt(ab * ratio), b = std::sqrt(ab / ratio);
-    const double c = std::cos(alpha), s = std::sin(alpha);
+    const double r = std::sqrt(a_star / (0.5 * n * std::sin(2.0 * M_PI / n)));
     std::vector<vpPoint> points;
     // ViSP wants the vertices clockwise as seen in the image (y down: increasing t), the first
     // vertex repeated; the other way round its m00 comes out negative.
     for (int k = 0; k <= kDesiredPolygonVertices; ++k) {
       const double t = 2.0 * M_PI * (k % kDesiredPolygonVertices) / n;
-      const double ex = a * std::cos(t), ey = b * std::sin(t);
       vpPoint p;
-      p.set_x(c * ex - s * ey);
-      p.set_y(s * ex + c * ey);
+      p.set_x(r * std::cos(t));
+      p.set_y(r * std::sin(t));
       points.push_back(p);
     }
     obj.setType(vpMomentObject::DENSE_POLYGON);
@@ -447,21 +386,16 @@ class MomentServo {
 
   vpCameraParameters cam_;
   unsigned int width_, height_, threshold_;
-  double min_area_px_, min_elongation_;
-  vpServo::vpServoIteractionMatrixType interaction_;
+  double min_area_px_;
   double desired_area_px_ = 0, desired_depth_ = 0;
-  // The desired object's cache key (see step()).
-  bool desired_valid_ = false;
-  double desired_target_ = 0, desired_ratio_ = 1, desired_built_area_px_ = 0;
   std::mutex mutex_;
   // The moment objects outlive each step: ViSP's moments keep a pointer to the last one.
   vpMomentObject object_{kMomentOrder};
   vpMomentObject desired_object_{kMomentOrder};
-  // Declared before the tasks, so destroyed after them (the tasks point at their features).
+  // Declared before the task, so destroyed after it (the task points at their features).
   MomentFeatures current_;
   MomentFeatures desired_;
-  vpServo task_hold_;   // xn, yn, an
-  vpServo task_alpha_;  // xn, yn, an, alpha
+  vpServo task_;  // xn, yn, an with vx, vy, vz
 };
 
 }  // namespace
@@ -495,11 +429,11 @@ PYBIND11_MODULE(_visp_servo, m) {
 
   py::class_<StepResult>(m, "StepResult", "One servo step: camera twist and feature error.")
       .def_property_readonly("twist", [](const StepResult &r) { return to_numpy(r.twist); },
-                             "(vx, vy, vz, wx, wy, wz) of the camera in its own frame, m/s and rad/s")
+                             "(vx, vy, vz, wx, wy, wz) of the camera in its own frame, m/s and rad/s "
+                             "(the rotations are always 0)")
       .def_property_readonly("error", [](const StepResult &r) { return to_numpy(r.error); },
-                             "(xn - xn*, yn - yn*, an - an*, alpha - alpha*); alpha part 0 when held")
-      .def_readonly("error_norm", &StepResult::error_norm, "norm of the error vector vpServo used")
-      .def_readonly("alpha_servoed", &StepResult::alpha_servoed, "alpha was a servo feature this step")
+                             "(xn - xn*, yn - yn*, an - an*), metres")
+      .def_readonly("error_norm", &StepResult::error_norm, "norm of the error vector")
       .def_readonly("rank", &StepResult::rank, "rank of the task Jacobian")
       .def_readonly("features", &StepResult::features, "the current Measurement");
 
@@ -507,8 +441,9 @@ PYBIND11_MODULE(_visp_servo, m) {
 Image-based visual servo on image moments (ViSP vpServo, EYEINHAND_CAMERA).
 
 Drives the target's mask to the image centre (xn = yn = 0) and to the grasp distance
-(an = Z*, i.e. image area = desired_area_px), and either servoes the principal-axis angle
-alpha to a chosen value (with rotation about the optical axis) or holds the wrist (wz = 0).
+(an = Z*, i.e. image area = desired_area_px) with the camera's three translations, using the
+current interaction matrix. The wrist is held: the twist never rotates the camera (the rotation
+about the optical axis is the wrist rules' job, done before the servo runs).
 
 Args:
     px, py: focal lengths in pixels (K[0,0], K[1,1]).
@@ -516,31 +451,20 @@ Args:
     width, height: image size; masks must be (height, width).
     desired_area_px: the target's image area (pixels) at grasp distance.
     desired_depth: the grasp distance Z* (m); an is expressed in the same unit.
-    lambda_: constant gain (1/s), used when adaptive_gain is None.
-    adaptive_gain: (gain_at_zero, gain_at_infinity, slope_at_zero) for vpAdaptiveGain.
-    interaction: 'current' (default), 'mean' or 'desired' interaction matrix.
-    dof: six 0/1 flags of the camera velocities vpServo may use (vx, vy, vz, wx, wy, wz);
-        the default frees the three translations and the rotation about the optical axis.
+    lambda_: constant gain (1/s).
     threshold: uint8 masks count pixels strictly above it (bool masks: True).
     min_area_px: fewer object pixels than this is an empty mask (ValueError).
-    min_elongation: alpha is servoed only when major/minor >= this (round objects have no axis).
 )doc")
       .def(py::init<double, double, double, double, unsigned int, unsigned int, double, double, double,
-                    std::optional<std::array<double, 3>>, const std::string &, std::array<int, 6>, unsigned int,
-                    double, double>(),
+                    unsigned int, double>(),
            py::arg("px"), py::arg("py"), py::arg("u0"), py::arg("v0"), py::arg("width"), py::arg("height"),
            py::arg("desired_area_px"), py::arg("desired_depth"), py::arg("lambda_") = 0.5,
-           py::arg("adaptive_gain") = py::none(), py::arg("interaction") = "current",
-           py::arg("dof") = std::array<int, 6>{1, 1, 1, 0, 0, 1}, py::arg("threshold") = 127,
-           py::arg("min_area_px") = 20.0, py::arg("min_elongation") = 1.15)
-      .def("step", &MomentServo::step, py::arg("mask"), py::arg("desired_alpha") = py::none(),
-           py::arg("depth") = py::none(), R"doc(
+           py::arg("threshold") = 127, py::arg("min_area_px") = 20.0)
+      .def("step", &MomentServo::step, py::arg("mask"), py::arg("depth") = py::none(), R"doc(
 One servo step on the target's mask.
 
 Args:
     mask: HxW uint8 (object > threshold) or bool array of the target alone.
-    desired_alpha: the principal-axis angle to reach (rad, ViSP convention: clockwise on
-        screen, taken modulo pi), or None to hold the wrist (alpha not servoed, wz = 0).
     depth: a measured object depth (m) for the interaction matrix; None uses an.
 
 Returns:
@@ -552,8 +476,7 @@ Raises:
       .def("measure", &MomentServo::measure, py::arg("mask"), "Moment features of a mask, without servoing.")
       .def("set_desired", &MomentServo::set_desired, py::arg("desired_area_px"), py::arg("desired_depth"),
            "Change the grasp area (pixels) and depth (m).")
-      .def("set_gain", &MomentServo::set_gain, py::arg("lambda_"), py::arg("adaptive_gain") = py::none(),
-           "Change the gain: a constant lambda_, or an adaptive (at zero, at infinity, slope at zero).")
+      .def("set_gain", &MomentServo::set_gain, py::arg("lambda_"), "Change the constant gain lambda_ (1/s).")
       .def_property_readonly("px", &MomentServo::px)
       .def_property_readonly("py", &MomentServo::py)
       .def_property_readonly("u0", &MomentServo::u0)
@@ -563,7 +486,9 @@ Raises:
       .def_property_readonly("desired_area_px", &MomentServo::desired_area_px)
       .def_property_readonly("desired_depth", &MomentServo::desired_depth);
 
-  m.def("wrap_axial", &wrap_axial, py::arg("angle"), "Wrap an axial angle (rad) into [-pi/2, pi/2).");
+  m.def("wrap_axial", &wrap_axial, py::arg("angle"),
+        "Wrap an axis angle (rad) into (-pi/2, pi/2], exactly as fastorient.vision.axial.wrap_axial "
+        "(-pi/2 becomes +pi/2; non-finite gives NaN).");
   m.attr("MOMENT_ORDER") = kMomentOrder;
   m.attr("VISP_VERSION") = std::to_string(VISP_VERSION_MAJOR) + "." + std::to_string(VISP_VERSION_MINOR) + "." +
                            std::to_string(VISP_VERSION_PATCH);

@@ -28,8 +28,11 @@ def _entries():
 
 def _defaults(section):
     if section == "sim_node":
-        return dict(sim_node.PARAMS)
-    return {**supervisor_params.defaults(), **grasp_supervisor_node.NODE_PARAMS}
+        params = sim_node.PARAMS
+    else:
+        params = {**supervisor_params.defaults(), **grasp_supervisor_node.NODE_PARAMS}
+    # node_params.Param specs carry their default; plain dicts are the defaults themselves.
+    return {k: getattr(v, "default", v) for k, v in params.items()}
 
 
 def test_sim_yaml_loads_into_the_two_nodes():
@@ -45,3 +48,8 @@ def test_every_entry_is_a_parameter_with_its_default():
         assert key in defaults, f"config/sim.yaml: {section}/{key} is not a parameter"
         assert value == pytest.approx(defaults[key]) if isinstance(value, float) else value == defaults[key], \
             f"config/sim.yaml: {section}/{key} shows {value!r}, the code's default is {defaults[key]!r}"
+
+
+def test_every_sim_node_parameter_is_listed():
+    listed = {key for section, key, _ in _entries() if section == "sim_node"}
+    assert listed == set(sim_node.PARAMS), f"config/sim.yaml misses {set(sim_node.PARAMS) - listed}"

@@ -14,9 +14,13 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
 from fastorient.control import _visp_servo
 from fastorient.control.servo import (ServoCommand, VispMomentServo, cap_twist, desired_area_for_depth,
                                       desired_area_for_size)
+from fastorient.vision.axial import wrap_axial
 
 WIDTH, HEIGHT = 640, 480
 FX = FY = 600.0
@@ -86,11 +90,6 @@ def move(c_m_o, twist, dt=DT):
     return np.linalg.inv(expm(hat * dt)) @ c_m_o
 
 
-def screen_angle(c_m_o):
-    """The true angle of the target's long axis on screen (counter-clockwise, rad)."""
-    return -math.atan2(c_m_o[1, 0], c_m_o[0, 0])
-
-
 TARGET = outline(0.045, 0.015)  # a banana-sized blob: 9 cm x 3 cm
 DESIRED_AREA = float((render(pose(), TARGET) > 0).sum())  # its area at grasp distance, face-on
 
@@ -103,11 +102,11 @@ def make_servo(**kwargs):
     return VispMomentServo.from_k(K, WIDTH, HEIGHT, DESIRED_AREA, GRASP_DEPTH, **kwargs)
 
 
-def run(servo, c_m_o, object_angle=None, max_steps=150, points=TARGET):
+def run(servo, c_m_o, max_steps=150, points=TARGET):
     """Close the loop until the servo reports convergence; returns (cMo, commands)."""
     commands = []
     for _ in range(max_steps):
-        command = servo.step(render(c_m_o, points), object_angle=object_angle)
+        command = servo.step(render(c_m_o, points))
         commands.append(command)
         if command.converged:
             break
@@ -132,7 +131,6 @@ def test_converges_from_lateral_offsets_holding_the_wrist(offset):
     mask = assert_at_grasp_pose(c_m_o)
     # Holding the wrist: no rotation at all, so the target keeps its angle in the image.
     assert all(c.twist[3] == 0.0 and c.twist[4] == 0.0 and c.twist[5] == 0.0 for c in commands)
-    assert not any(c.alpha_servoed for c in commands)
     assert abs(axial_diff(image_angle(mask), 0.3)) < math.radians(0.5)
 
 
@@ -155,36 +153,8 @@ def test_too_close_backs_off():
     assert result.twist[2] < 0.0
 
 
-@pytest.mark.parametrize("chosen_deg", [40.0, -65.0])
-def test_holds_the_chosen_angle_while_centring(chosen_deg):
-    """The wrist angle FastOrient chose stays: servoing alpha to it keeps the image angle."""
-    chosen = math.radians(chosen_deg)
-    start = pose(-0.05, 0.04, tz=0.30, angle=chosen)
-    assert abs(axial_diff(image_angle(render(start, TARGET)), chosen)) < math.radians(0.5)
-    c_m_o, commands = run(make_servo(), start, object_angle=chosen)
-    assert commands[-1].converged
-    assert all(c.alpha_servoed for c in commands)
-    mask = assert_at_grasp_pose(c_m_o)
-    assert abs(axial_diff(image_angle(mask), chosen)) < math.radians(1.0)
-    assert abs(axial_diff(screen_angle(c_m_o), chosen)) < math.radians(1.0)
-
-
-@pytest.mark.parametrize("start_deg, target_deg", [(20.0, 50.0), (80.0, -80.0), (-30.0, 10.0)])
-def test_rotates_to_a_target_angle_the_short_way(start_deg, target_deg):
-    start = pose(0.02, -0.03, tz=0.25, angle=math.radians(start_deg))
-    c_m_o, commands = run(make_servo(), start, object_angle=math.radians(target_deg))
-    assert commands[-1].converged
-    mask = assert_at_grasp_pose(c_m_o)
-    assert abs(axial_diff(image_angle(mask), math.radians(target_deg))) < math.radians(1.0)
-    # The camera turned by the axial difference (80 -> -80 is 20 degrees through 90, not 160).
-    turned = screen_angle(c_m_o) - screen_angle(start)
-    expected = axial_diff(math.radians(target_deg), math.radians(start_deg))
-    assert abs(axial_diff(turned, expected)) < math.radians(1.0)
-    assert abs(turned) < abs(expected) + math.radians(2.0)
-
-
 def test_converges_with_a_tilted_camera_keeping_the_tilt():
-    """The default DOF leave wx, wy alone: a 10 degree tilt stays, the target is still centred."""
+    """The servo never rotates: a 10 degree tilt stays, the target is still centred."""
     c_m_o, commands = run(make_servo(position_tolerance=0.001), pose(0.03, 0.02, tz=0.3, rx=math.radians(10)))
     assert commands[-1].converged
     u, v = centroid(render(c_m_o, TARGET))
@@ -192,19 +162,21 @@ def test_converges_with_a_tilted_camera_keeping_the_tilt():
     assert all(c.twist[3] == 0.0 and c.twist[4] == 0.0 for c in commands)
 
 
-def test_round_target_is_not_rotated():
+def test_round_target_converges():
     disc = outline(0.025, 0.025)
     servo = VispMomentServo.from_k(K, WIDTH, HEIGHT, float((render(pose(), disc) > 0).sum()), GRASP_DEPTH,
-                                   gain=1.0)
-    command = servo.step(render(pose(0.03, 0.0, tz=0.3), disc), object_angle=0.7)
-    assert not command.alpha_servoed
-    assert command.twist[5] == 0.0
+                                   gain=1.0, position_tolerance=0.0005)
+    command = servo.step(render(pose(0.03, 0.0, tz=0.3), disc))
     assert command.twist[0] > 0.0  # target on the right: move right
+    c_m_o, commands = run(servo, pose(0.03, 0.0, tz=0.3), points=disc)
+    assert commands[-1].converged
+    assert abs(c_m_o[0, 3]) < 0.002 and abs(c_m_o[2, 3] - GRASP_DEPTH) < 0.003
+    assert all(np.all(c.twist[3:] == 0.0) for c in commands)
 
 
 def test_caps_scale_the_twist_and_keep_its_direction():
     servo = make_servo(max_linear=0.01, max_angular=0.05)
-    command = servo.step(render(pose(0.08, 0.05, tz=0.45, angle=0.2), TARGET), object_angle=0.6)
+    command = servo.step(render(pose(0.08, 0.05, tz=0.45, angle=0.2), TARGET))
     assert isinstance(command, ServoCommand)
     assert np.linalg.norm(command.raw_twist[:3]) > 0.01  # the cap was active
     assert np.linalg.norm(command.twist[:3]) <= 0.01 + 1e-12
@@ -212,6 +184,7 @@ def test_caps_scale_the_twist_and_keep_its_direction():
     cos = command.twist @ command.raw_twist / (np.linalg.norm(command.twist) * np.linalg.norm(command.raw_twist))
     assert cos == pytest.approx(1.0, abs=1e-12)
     np.testing.assert_allclose(cap_twist([0.1, 0, 0, 0, 0, 0.2], 1.0, 1.0), [0.1, 0, 0, 0, 0, 0.2])
+    np.testing.assert_allclose(cap_twist([0.0, 0, 0, 0, 0, 0.2], 1.0, 0.1), [0.0, 0, 0, 0, 0, 0.1])
 
 
 def test_convergence_needs_settle_steps_in_a_row():
@@ -271,13 +244,11 @@ def test_bad_arguments_raise_value_error():
     mask = render(pose(), TARGET)
     servo = _visp_servo.MomentServo(FX, FY, CX, CY, WIDTH, HEIGHT, DESIRED_AREA, GRASP_DEPTH)
     with pytest.raises(ValueError):
-        servo.step(mask, desired_alpha=float("nan"))
-    with pytest.raises(ValueError):
         servo.step(mask, depth=-1.0)
     with pytest.raises(ValueError):
         servo.set_desired(0.0, GRASP_DEPTH)
-    for kwargs in ({"interaction": "sideways"}, {"dof": (0, 0, 0, 0, 0, 1)}, {"dof": (1, 1, 2, 0, 0, 1)},
-                   {"lambda_": 0.0}, {"adaptive_gain": (1.0, -0.1, 5.0)}, {"threshold": 255}):
+    for kwargs in ({"lambda_": 0.0}, {"lambda_": float("nan")}, {"threshold": 255},
+                   {"min_area_px": 0.5}):
         with pytest.raises(ValueError):
             _visp_servo.MomentServo(FX, FY, CX, CY, WIDTH, HEIGHT, DESIRED_AREA, GRASP_DEPTH, **kwargs)
     with pytest.raises(ValueError):
@@ -292,9 +263,43 @@ def test_bad_arguments_raise_value_error():
         VispMomentServo(object(), DESIRED_AREA, GRASP_DEPTH)
 
 
-def test_adaptive_gain_and_mean_interaction_converge():
-    servo = make_servo(adaptive_gain=(2.0, 0.5, 10.0), interaction="mean")
-    c_m_o, commands = run(servo, pose(0.04, -0.02, tz=0.3, angle=0.4), object_angle=0.6)
-    assert commands[-1].converged
-    mask = assert_at_grasp_pose(c_m_o)
-    assert abs(axial_diff(image_angle(mask), 0.6)) < math.radians(1.0)
+def test_step_result_has_the_three_position_features():
+    servo = _visp_servo.MomentServo(FX, FY, CX, CY, WIDTH, HEIGHT, DESIRED_AREA, GRASP_DEPTH)
+    result = servo.step(render(pose(0.02, -0.01, tz=0.3), TARGET))
+    assert result.error.shape == (3,) and result.twist.shape == (6,)
+    assert np.all(result.twist[3:] == 0.0)
+    assert result.error_norm == pytest.approx(float(np.linalg.norm(result.error)), rel=1e-12)
+    assert result.rank == 3
+    command = make_servo().step(render(pose(0.02, -0.01, tz=0.3), TARGET))
+    assert command.error_vector.shape == (3,)
+    with pytest.raises(TypeError):
+        make_servo().step(render(pose(), TARGET), object_angle=0.3)  # no angle servoing
+    with pytest.raises(TypeError):
+        make_servo(adaptive_gain=(2.0, 0.5, 10.0))
+
+
+SEAM = [math.pi / 2, -math.pi / 2, 0.0, -0.0, math.pi, -math.pi, 3 * math.pi / 2, -3 * math.pi / 2,
+        math.nextafter(-math.pi / 2, 0.0), math.nextafter(math.pi / 2, 1.0), 1e6 * math.pi + math.pi / 2]
+
+
+@pytest.mark.parametrize("angle", SEAM)
+def test_compiled_wrap_axial_is_the_python_one_at_the_seams(angle):
+    got = _visp_servo.wrap_axial(angle)
+    assert got == wrap_axial(angle)  # the same arithmetic: bit for bit
+    assert -math.pi / 2 < got <= math.pi / 2
+
+
+def test_compiled_wrap_axial_ends_and_non_finite():
+    assert _visp_servo.wrap_axial(math.pi / 2) == math.pi / 2
+    assert _visp_servo.wrap_axial(-math.pi / 2) == math.pi / 2
+    assert _visp_servo.wrap_axial(math.pi) == pytest.approx(0.0, abs=1e-15)
+    for bad in (float("nan"), float("inf"), -float("inf")):
+        assert math.isnan(_visp_servo.wrap_axial(bad)) and math.isnan(wrap_axial(bad))
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.floats(min_value=-20.0, max_value=20.0, allow_nan=False))
+def test_compiled_wrap_axial_agrees_with_python(angle):
+    got = _visp_servo.wrap_axial(angle)
+    assert abs(got - wrap_axial(angle)) <= 1e-12
+    assert -math.pi / 2 < got <= math.pi / 2

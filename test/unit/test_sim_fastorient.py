@@ -3,8 +3,8 @@ import math
 
 import pytest
 
-from fastorient.sim.ground_truth import axial_wrap
 from fastorient.sim.world import SimWorld
+from fastorient.vision.axial import wrap_axial
 
 vision = pytest.importorskip("fastorient.vision.detector")
 
@@ -27,6 +27,6 @@ def test_detected_angle_matches_ground_truth(world, obj, background, approach, y
     det = FastOrient().detect(world.camera_rgb())
     gt = world.ground_truth()
     assert det.found
-    assert abs(axial_wrap(det.object_angle - gt.object_angle)) < math.radians(5)
+    assert abs(wrap_axial(det.object_angle - gt.object_angle)) < math.radians(5)
     # What FastOrient took for the target is the object (its grey parts may be missing).
     assert (det.mask & world.object_mask()).sum() > 0.8 * det.mask.sum()

@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pybullet as p
 import pytest
+from pybullet_utils.bullet_client import BulletClient
 
 from fastorient.sim import urdf_model
 from fastorient.sim.robot import UR10
@@ -27,12 +28,12 @@ def dh_fk(q):
 
 @pytest.fixture(scope="module")
 def robot():
-    client = p.connect(p.DIRECT)
+    bullet = BulletClient(connection_mode=p.DIRECT)
     base = (0.3, -0.2, 0.74)
-    r = UR10(client, base, base_yaw=0.4)
+    r = UR10(bullet, base, base_yaw=0.4)
     yield r
     r.close()
-    p.disconnect(client)
+    bullet.disconnect()
 
 
 JOINT_SETS = [
@@ -73,7 +74,7 @@ def test_urdf_file_is_the_generated_one():
 def test_camera_between_fingers_looking_along_tool_z(robot):
     q = JOINT_SETS[1]
     tool_pos, tool_rot = robot.forward(q, "tool0")
-    cam_pos, cam_rot = robot.forward(q, "camera_link")
+    cam_pos, cam_rot = robot.forward(q, urdf_model.CAMERA_OPTICAL_FRAME)
     np.testing.assert_allclose(cam_rot, tool_rot, atol=1e-6)
     np.testing.assert_allclose(cam_pos - tool_pos, tool_rot[:, 2] * urdf_model.CAMERA_Z, atol=1e-6)
 

@@ -6,9 +6,9 @@ import pytest
 
 from fastorient.sim.approaches import APPROACH_NAMES
 from fastorient.sim.backgrounds import BACKGROUND_NAMES
-from fastorient.sim.ground_truth import axial_wrap
 from fastorient.sim.objects import OBJECT_NAMES, OBJECTS, PAPER_SIM_OBJECTS
 from fastorient.sim.world import SimWorld
+from fastorient.vision.axial import wrap_axial
 
 
 @pytest.fixture(scope="module")
@@ -19,7 +19,7 @@ def world():
 
 
 def axial_diff(a, b):
-    return abs(axial_wrap(a - b))
+    return abs(wrap_axial(a - b))
 
 
 def test_names():
@@ -115,7 +115,7 @@ def test_wrist_rotation_turns_the_image(world):
     # Turning wrist_3 by +30 deg turns the scene by +30 deg on screen (image_sign +1).
     assert axial_diff(after.object_angle, before.object_angle + math.radians(30)) < math.radians(1)
     world.set_wrist_angle(world.wrist_angle() - before.gripper_angle - math.radians(30))
-    assert abs(axial_wrap(world.ground_truth().gripper_angle)) < math.radians(1)
+    assert abs(wrap_axial(world.ground_truth().gripper_angle)) < math.radians(1)
 
 
 def test_approach_and_camera_twist(world):
@@ -133,25 +133,47 @@ def test_approach_and_camera_twist(world):
         world.apply_camera_twist([0, 0, float("nan"), 0, 0, 0], 0.1)
 
 
+def test_object_pose_and_hide_object(world):
+    world.reset("banana", "beige", "top", yaw=0.4, seed=0)
+    pos, quat = world.object_pose()
+    gt = world.ground_truth()
+    assert pos.shape == (3,) and len(quat) == 4
+    np.testing.assert_allclose(pos, gt.object_position, atol=1e-12)
+    np.testing.assert_allclose(quat, gt.object_quaternion, atol=1e-12)
+    assert gt.area_px > 0
+    world.hide_object()
+    world.step(60)
+    hidden, _ = world.object_pose()
+    assert hidden[2] < -10  # far below the floor and still there (mass 0: it does not fall)
+    np.testing.assert_allclose(hidden, world.object_pose()[0])
+    assert not world.object_mask().any() and not world.is_held()
+    hidden_gt = world.ground_truth()
+    assert not hidden_gt.visible and hidden_gt.area_px == 0
+    world.reset("banana", "beige", "top", yaw=0.4, seed=0)  # brings it back where it was
+    np.testing.assert_allclose(world.object_pose()[0], pos, atol=1e-6)
+    assert world.object_mask().any()
+
+
 def test_standing_clutter_keeps_out_of_the_approach_lane():
     # The open lab's boxes and cans never stand where the palm and open fingers pass on the way
     # from the robot's side to the object (flat papers may: the fingers pass over them).
     import pybullet as p
+    from pybullet_utils.bullet_client import BulletClient
 
     from fastorient.sim.backgrounds import _CORRIDOR_HALF_WIDTH, Table, build_background
-    client = p.connect(p.DIRECT)
+    bullet = BulletClient(connection_mode=p.DIRECT)
     try:
         table = Table()
         for seed in range(40):
             obj = (0.8 + 0.02 * (seed % 5), -0.05 + 0.01 * (seed % 7))
-            ids = build_background(client, "open_lab", obj, seed, table)
+            ids = build_background(bullet, "open_lab", obj, seed, table)
             for body in ids:
-                lo, hi = p.getAABB(body, physicsClientId=client)
+                lo, hi = bullet.getAABB(body)
                 standing = hi[2] - table.top_z > 0.01 and hi[2] < table.top_z + 0.3
                 in_lane = lo[0] < obj[0] + 0.05 - 1e-3 and hi[1] > obj[1] - _CORRIDOR_HALF_WIDTH + 1e-3 \
                     and lo[1] < obj[1] + _CORRIDOR_HALF_WIDTH - 1e-3
                 assert not (standing and in_lane), (seed, body, lo, hi)
             for body in ids:
-                p.removeBody(body, physicsClientId=client)
+                bullet.removeBody(body)
     finally:
-        p.disconnect(client)
+        bullet.disconnect()

@@ -27,7 +27,7 @@ def test_grasp_lifts_the_object_with_a_small_orientation_error(world, tmp_path, 
     assert r.orientation_error_deg is not None and r.orientation_error_deg < 10.0
     assert r.lift_height_m > 0.08
     assert r.n_found == 15 and r.servo_converged
-    assert list(r.stage_times) == ["REACH", "ORIENT", "SERVO", "GRASP", "LIFT", "VERIFY"]
+    assert list(r.stage_times) == ["ORIENT", "SERVO", "GRASP", "LIFT", "VERIFY"]
     saved = json.loads((tmp_path / "result.json").read_text())
     assert tuple(saved) == RESULT_KEYS
     assert saved["grasp_success"] is True and saved["object"] == obj

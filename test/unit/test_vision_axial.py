@@ -21,6 +21,17 @@ def test_wrap_axial_range_and_ends():
     assert isinstance(wrap_axial(0.3), float)
 
 
+def test_wrap_axial_stays_in_range_an_ulp_off_the_seams():
+    # Rounding in a + pi floor((pi/2 - a) / pi) alone would give just above +pi/2 here.
+    edges = [math.nextafter(-math.pi / 2, 0.0), math.nextafter(-5 * math.pi / 2, 0.0)]
+    for a in edges + [math.nextafter(math.pi / 2, 1.0), math.nextafter(-math.pi / 2, -1.0)]:
+        w = wrap_axial(a)
+        assert -math.pi / 2 < w <= math.pi / 2 and abs(math.sin(2 * (w - a))) < 1e-12
+    arr = wrap_axial(np.array(edges))
+    assert np.all(arr > -math.pi / 2) and np.all(arr <= math.pi / 2)
+    assert math.isnan(wrap_axial(float("nan"))) and math.isnan(wrap_axial(math.inf))
+
+
 def test_axial_difference_across_the_seam():
     assert axial_difference(D(89), D(-89)) == pytest.approx(D(-2))
     assert axial_difference(D(-89), D(89)) == pytest.approx(D(2))

@@ -3,7 +3,8 @@ import math
 
 import pytest
 
-from fastorient.control.wrist import WristLimits, half_turn_wrap, wrist_step, wrist_target
+from fastorient.control.wrist import WristLimits, wrist_step, wrist_target
+from fastorient.vision.axial import wrap_axial
 
 R = math.radians
 
@@ -65,10 +66,14 @@ def test_no_motion_cases(kwargs, reason):
     assert cmd.target == 0.7 and cmd.rotation == 0.0
 
 
-def test_half_turn_wrap_range():
-    assert half_turn_wrap(math.pi / 2) == pytest.approx(math.pi / 2)
-    assert half_turn_wrap(-math.pi / 2) == pytest.approx(math.pi / 2)
-    assert half_turn_wrap(R(100)) == pytest.approx(R(-80))
+def test_wrist_rules_use_the_axial_wrap():
+    # The gripper angle is wrapped with the project's one axial wrap (-90 deg is +90 deg), so
+    # the same axis given either way, or a half turn on, gives the same target.
+    assert wrap_axial(-math.pi / 2) == math.pi / 2
+    for current in (0.3, -2.0):
+        targets = {wrist_target(current, g).target
+                   for g in (math.pi / 2, -math.pi / 2, 3 * math.pi / 2)}
+        assert max(targets) - min(targets) < 1e-12
 
 
 def test_step_respects_velocity_limit_and_arrives():

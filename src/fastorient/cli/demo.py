@@ -1,6 +1,7 @@
 """``fastorient-demo`` (``make demo``): one automatic grasp in the simulator, headless.
 
-REACH -> ORIENT (FastOrient on 15 wrist frames, the wrist rotation) -> SERVO (ViSP moments) ->
+the scripted approach (35 -> 20 cm), then the grasp from there: ORIENT (FastOrient on 15 wrist
+frames, the wrist rotation) -> SERVO (ViSP moments) ->
 GRASP -> LIFT -> VERIFY on a simulated UR10 (default: the banana on the beige table, top
 approach). Prints a short summary and writes to ``--out``:
 

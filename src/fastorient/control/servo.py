@@ -1,17 +1,19 @@
 """The Python face of the ViSP moment servo: the final approach after the wrist rotation.
 
 The control law lives in C++ (:mod:`fastorient.control._visp_servo`, ViSP's ``vpServo`` with the
-moment features ``vpFeatureMomentGravityCenterNormalized``, ``vpFeatureMomentAreaNormalized`` and
-``vpFeatureMomentAlpha``). This module only converts units and conventions, caps the twist and
-keeps the convergence bookkeeping:
+moment features ``vpFeatureMomentGravityCenterNormalized`` and ``vpFeatureMomentAreaNormalized``,
+the current interaction matrix and the camera's three translations). The servo centres the target
+and brings it to the grasp distance with the wrist held: it never rotates the camera (the wrist
+rules turn wrist_3 before it runs). This module only converts units and conventions, caps the
+twist and keeps the convergence bookkeeping:
 
 - intrinsics from a K matrix, a ``sensor_msgs/CameraInfo``-like object, or any object with
   ``fx, fy, cx, cy, width, height``;
-- angles in FastOrient's convention (long axis from image +x, counter-clockwise as seen on
-  screen, radians, modulo pi), which is minus ViSP's alpha;
+- the measured angle in FastOrient's convention (long axis from image +x, counter-clockwise as
+  seen on screen, radians, modulo pi), which is minus ViSP's alpha;
 - the twist scaled down as a whole (its direction kept) to the linear and angular caps;
-- converged once the position error (metres: the features xn, yn and an are lengths) and, when
-  servoed, the angle error stay under their tolerances for ``settle_steps`` steps in a row.
+- converged once the position error (metres: the features xn, yn and an are lengths) stays
+  under its tolerance for ``settle_steps`` steps in a row.
 
 The twist is the camera's velocity in the camera frame, ViSP's convention: x right, y down,
 z forward (the optical frame of REP 103), ``(vx, vy, vz, wx, wy, wz)`` in m/s and rad/s.
@@ -25,24 +27,17 @@ from fastorient.control import _visp_servo
 from fastorient.control.intrinsics import Intrinsics
 from fastorient.vision.axial import wrap_axial
 
-# The three translations and the rotation about the optical axis: the wrist keeps its tilt,
-# and the in-plane angle is either servoed or held.
-DEFAULT_DOF = (1, 1, 1, 0, 0, 1)
-
-
 @dataclass(frozen=True)
 class ServoCommand:
     """One servo step's output.
 
     Attributes:
-        twist: (6,) capped camera twist (vx, vy, vz, wx, wy, wz), camera frame, m/s and rad/s.
+        twist: (6,) capped camera twist (vx, vy, vz, wx, wy, wz), camera frame, m/s and rad/s;
+            the rotations are always 0 (the wrist is held).
         error: norm of the feature error ViSP servoed on this step.
-        converged: the tolerances have held for ``settle_steps`` consecutive steps.
-        error_vector: (4,) (xn - xn*, yn - yn*, an - an*, alpha - alpha*); the angle part is 0
-            when the wrist is held and is in ViSP's sign (clockwise on screen).
+        converged: the tolerance has held for ``settle_steps`` consecutive steps.
+        error_vector: (3,) (xn - xn*, yn - yn*, an - an*), metres.
         raw_twist: (6,) the twist ViSP computed, before capping.
-        alpha_servoed: the in-plane angle was a servo feature (a target was given and the object
-            is elongated enough to have an axis).
         object_angle: the target's long-axis angle now, FastOrient's convention (rad).
         area_px: the target's image area now (pixels).
         centroid: (u, v) of the target now (pixels).
@@ -53,9 +48,8 @@ class ServoCommand:
     twist: np.ndarray
     error: float
     converged: bool
-    error_vector: np.ndarray = field(default_factory=lambda: np.zeros(4))
+    error_vector: np.ndarray = field(default_factory=lambda: np.zeros(3))
     raw_twist: np.ndarray = field(default_factory=lambda: np.zeros(6))
-    alpha_servoed: bool = False
     object_angle: float = 0.0
     area_px: float = 0.0
     centroid: tuple = (0.0, 0.0)
@@ -140,44 +134,35 @@ class VispMomentServo:
             :func:`desired_area_for_depth`).
         grasp_depth: the camera-to-object distance at which the gripper closes (m).
         gain: ViSP's constant gain lambda (1/s).
-        adaptive_gain: optional (gain_at_zero, gain_at_infinity, slope_at_zero) for ViSP's
-            vpAdaptiveGain; replaces ``gain``.
         max_linear: translation speed cap (m/s).
-        max_angular: rotation speed cap (rad/s).
+        max_angular: rotation speed cap (rad/s; the servo's twist has no rotation, so this only
+            matters as part of :func:`cap_twist`).
         position_tolerance: bound on |(e_xn, e_yn, e_an)| (m) to count as converged.
-        angle_tolerance: bound on the angle error (rad) when the angle is servoed.
         settle_steps: consecutive steps within tolerance before ``converged``.
-        interaction: 'current' (default), 'mean' or 'desired' interaction matrix.
-        dof: six 0/1 flags of the camera velocities ViSP may use.
         threshold: uint8 masks count pixels strictly above it.
         min_area_px: a mask with fewer object pixels is an error (target lost).
-        min_elongation: major/minor axis ratio below which the angle is not servoed.
 
     Raises:
         ValueError: bad intrinsics, gains, caps or tolerances.
     """
 
-    def __init__(self, intrinsics, desired_area_px, grasp_depth, gain=0.5, adaptive_gain=None,
-                 max_linear=0.05, max_angular=0.5, position_tolerance=0.002, angle_tolerance=math.radians(1.0),
-                 settle_steps=3, interaction="current", dof=DEFAULT_DOF, threshold=127, min_area_px=20.0,
-                 min_elongation=1.15):
+    def __init__(self, intrinsics, desired_area_px, grasp_depth, gain=0.5, max_linear=0.05,
+                 max_angular=0.5, position_tolerance=0.002, settle_steps=3, threshold=127,
+                 min_area_px=20.0):
         intr = Intrinsics.coerce(intrinsics)
         fx, fy, cx, cy, width, height = intr.fx, intr.fy, intr.cx, intr.cy, intr.width, intr.height
         for name, value in (("max_linear", max_linear), ("max_angular", max_angular),
-                            ("position_tolerance", position_tolerance), ("angle_tolerance", angle_tolerance)):
+                            ("position_tolerance", position_tolerance)):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a finite positive number, got {value!r}")
         if int(settle_steps) < 1:
             raise ValueError(f"settle_steps must be >= 1, got {settle_steps!r}")
         self._servo = _visp_servo.MomentServo(
             fx, fy, cx, cy, width, height, desired_area_px=float(desired_area_px), desired_depth=float(grasp_depth),
-            lambda_=float(gain), adaptive_gain=None if adaptive_gain is None else tuple(map(float, adaptive_gain)),
-            interaction=interaction, dof=tuple(int(d) for d in dof), threshold=int(threshold),
-            min_area_px=float(min_area_px), min_elongation=float(min_elongation))
+            lambda_=float(gain), threshold=int(threshold), min_area_px=float(min_area_px))
         self.max_linear = float(max_linear)
         self.max_angular = float(max_angular)
         self.position_tolerance = float(position_tolerance)
-        self.angle_tolerance = float(angle_tolerance)
         self.settle_steps = int(settle_steps)
         self._steps = 0
         self._settled = 0
@@ -221,15 +206,11 @@ class VispMomentServo:
         """The target's moments without servoing: ``_visp_servo.Measurement`` (ViSP's alpha sign)."""
         return self._servo.measure(mask)
 
-    def step(self, mask, object_angle=None, depth=None):
-        """One servo step on the target's mask.
+    def step(self, mask, depth=None):
+        """One servo step on the target's mask (the wrist is held: no rotation).
 
         Args:
             mask: HxW bool or uint8 mask of the target alone.
-            object_angle: the long-axis angle the target should have in the image (rad,
-                FastOrient's convention: counter-clockwise on screen, modulo pi), e.g. its angle
-                right after the wrist rotation; None holds the wrist (no rotation about the
-                optical axis).
             depth: a measured object depth (m) for ViSP's interaction matrix; None uses the
                 depth estimated from the area.
 
@@ -240,13 +221,10 @@ class VispMomentServo:
             ValueError: a mask of the wrong dtype or shape, or one with no target in it.
             RuntimeError: ViSP failed or returned a non-finite twist (send no motion).
         """
-        desired_alpha = None if object_angle is None else -float(object_angle)
-        result = self._servo.step(mask, desired_alpha=desired_alpha, depth=depth)
+        result = self._servo.step(mask, depth=depth)
         self._steps += 1
         error_vector = np.asarray(result.error, dtype=float)
-        within = float(np.linalg.norm(error_vector[:3])) < self.position_tolerance
-        if result.alpha_servoed:
-            within = within and abs(float(error_vector[3])) < self.angle_tolerance
+        within = float(np.linalg.norm(error_vector)) < self.position_tolerance
         self._settled = self._settled + 1 if within else 0
         raw = np.asarray(result.twist, dtype=float)
         features = result.features
@@ -256,7 +234,6 @@ class VispMomentServo:
             converged=self.converged,
             error_vector=error_vector,
             raw_twist=raw,
-            alpha_servoed=bool(result.alpha_servoed),
             object_angle=wrap_axial(-features.alpha),
             area_px=float(features.area_px),
             centroid=(float(features.u), float(features.v)),

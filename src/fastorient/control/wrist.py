@@ -23,6 +23,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from fastorient.vision.axial import wrap_axial
+
 
 @dataclass(frozen=True)
 class WristLimits:
@@ -55,11 +57,6 @@ class WristCommand:
     reason: str
 
 
-def half_turn_wrap(angle: float) -> float:
-    """Wrap an angle defined modulo pi into (-pi/2, pi/2]."""
-    return math.pi / 2 - ((math.pi / 2 - angle) % math.pi)
-
-
 def wrist_target(current: float, gripper_angle: float, found: bool = True,
                  is_round: bool = False, previous_target: float | None = None,
                  limits: WristLimits = WristLimits(), image_sign: float = 1.0,
@@ -86,7 +83,7 @@ def wrist_target(current: float, gripper_angle: float, found: bool = True,
     if not math.isfinite(gripper_angle) or image_sign not in (1.0, -1.0) or (
             previous_target is not None and not math.isfinite(previous_target)):
         return WristCommand(current, 0.0, False, "invalid")
-    base = current - image_sign * half_turn_wrap(gripper_angle)
+    base = current - image_sign * wrap_axial(gripper_angle)
     candidates = [base + k * math.pi for k in range(-4, 5)]
     candidates = [c for c in candidates if limits.lower <= c <= limits.upper]
     if not candidates:

@@ -218,7 +218,7 @@ def _run(world, object, background, approach, yaw, seed, paper, out_dir, config,
     gt_final = world.ground_truth(with_mask=False)
     success = bool(res.success and gt_final.held and gt_final.lift_height >= 0.8 * config.lift_height)
     true_angle = truth.object_angle
-    est_angle = res.object_angle if res.found else None
+    est_angle = res.object_angle if res.found and math.isfinite(res.object_angle) else None
     err = None
     if est_angle is not None and math.isfinite(true_angle) and not truth.round:
         err = abs(math.degrees(axial_difference(est_angle, true_angle)))

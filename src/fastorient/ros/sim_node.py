@@ -1,156 +1,186 @@
-"""sim_node: the PyBullet UR10 + gripper + wrist camera (fastorient.sim.world.SimWorld) on ROS.
+"""sim_node: the simulated UR10, gripper and wrist camera behind a real robot's ROS interface.
+
+It stands in for ur_robot_driver (velocity controller, joint states) and a gripper driver
+(control_msgs/GripperCommandAction), so that the grasp moves through exactly what the real arm
+offers. The simulation, its pacing and its drivers are ROS-free
+(fastorient.sim.runner.SimRunner with fastorient.sim.driver.SimDriver); this node converts
+messages and runs the runner's loop on its main thread.
+
+Subscribes
+    joint_group_vel_controller/command  std_msgs/Float64MultiArray: six joint velocities
+                              (rad/s, order shoulder_pan, shoulder_lift, elbow, wrist_1, wrist_2,
+                              wrist_3), followed until the next command. A bad one (not 6 finite
+                              values, or above a joint's velocity limit) is refused and logged,
+                              and the arm holds still. ur_robot_driver holds the last command;
+                              this stand-in also holds still once a command is
+                              ~command_timeout simulated seconds old (the arm bridge's watchdog
+                              is the real guard). Zero = hold still.
+
+Action server
+    gripper_controller/gripper_cmd  control_msgs/GripperCommandAction: goal command.position =
+                              the gap between the finger pads (m, 0 closed .. 0.14 open),
+                              command.max_effort = force per finger (N; <= 0: the default 60 N).
+                              Succeeds with reached_goal (at the gap) or stalled (stopped short
+                              of it: closing on an object stops at its width, and the fingers
+                              keep squeezing); aborted on a bad goal, a timeout or a scene reset;
+                              preempted (cancel) stops the fingers where they are. Feedback at
+                              ~state_rate. The goal runs on the simulation thread.
 
 Publishes
-    wrist_camera/image_raw    sensor_msgs/Image, rgb8 640x480, at ~camera_rate (rendered only
-                              while someone subscribes)
+    joint_states              sensor_msgs/JointState: the six arm joints and the two finger
+                              joints (left/right_finger_joint, m), position, velocity, effort;
+                              at ~state_rate
+    wrist_camera/image_raw    sensor_msgs/Image, rgb8 640x480, frame ~camera_frame, at
+                              ~camera_rate (rendered only while someone subscribes)
     wrist_camera/camera_info  sensor_msgs/CameraInfo, K from the sim's projection matrix
-    joint_states              sensor_msgs/JointState (six arm joints and two fingers), ~state_rate
-    tf                        world -> base_link (static), base_link -> ~camera_frame (the
-                              optical frame: x right, y down, z forward), world -> target_object
+    tf                        world -> base_link (static: the simulated base pose) and
+                              world -> target_object (the object's true pose, at ~state_rate;
+                              for scoring and tests only). The arm's own frames (base_link ->
+                              ... -> wrist_camera_optical_frame) come from robot_state_publisher
+                              with the URDF, as on the real arm.
     /clock                    rosgraph_msgs/Clock, when ~publish_clock (always in lock-step)
 
-Subscribes (each checked by fastorient.ros.sim_commands; a bad one is logged and makes no motion)
-    camera_twist    geometry_msgs/TwistStamped in ~camera_frame (or frame_id ""), m/s and rad/s;
-                    held for ~twist_timeout simulated seconds, then the arm stops; zero = stop
-    joint_command   sensor_msgs/JointState, names (subset of the arm joints) + positions [rad]
-    wrist_command   std_msgs/Float64, wrist_3 target [rad]
-    gripper_command std_msgs/Bool, true = close (force-limited), false = open
-
-Services
+Services (the simulator's own, for the evaluation and the tests; none of them with
+``~evaluation_services`` false)
     reset_scene       fastorient/ResetScene     object, background, approach, yaw, seed
     get_ground_truth  fastorient/GetGroundTruth the target's angle in the image, held, lift, ...
-    motion            fastorient/SimMotion      one discrete motion of the grasp supervisor,
-                                                run by fastorient.eval.sim_driver.SimExecutor
-                                                (the lock-step evaluation's own code)
-    stop              std_srvs/Trigger          stop any motion and twist, hold still
+    motion            fastorient/SimMotion      only kind REACH: the evaluation's scripted
+                                                approach, value = fraction of the approach line
+                                                (0 = 35 cm, 1 = 20 cm); other kinds are refused
+                                                (the grasp moves through the robot interface)
+    stop              std_srvs/Trigger          end a REACH, hold the arm, cancel a running
+                                                gripper goal
     hide_object       std_srvs/Trigger          take the target off the table (lost-target tests)
     step              fastorient/StepSim        lock-step only: advance N physics steps
 
-Timing: physics at 240 Hz. By default it runs in real time (``~real_time_factor`` 1; 2 = twice as
-fast, 0 = as fast as it goes); rendering a frame takes tens of ms, after which the physics
-catches up, so simulated and wall time agree on average. Real time comes first: while the
-physics is more than one camera period behind the clock (a slow render on a loaded machine), a
-due frame waits, so the camera rate drops instead of the simulation slowing down. With ``~lockstep`` the physics advances
-only through the ``step`` service and /clock is published (set /use_sim_time for the other
-nodes). One thread owns the SimWorld (PyBullet is not shared between threads): ROS callbacks
-queue jobs for it and wait for the answer.
+Timing: physics at fastorient.sim.physics.PHYSICS_RATE. By default it runs in real time
+(``~real_time_factor`` 1; 2 = twice as fast, 0 = as fast as it goes); rendering a frame takes
+tens of ms, after which the physics catches up, so simulated and wall time agree on average.
+Real time comes first: while the physics is more than one camera period behind the clock (a
+slow render on a loaded machine), a due frame waits, so the camera rate drops instead of the
+simulation slowing down. With ``~lockstep`` the physics advances only through the ``step``
+service and /clock is published (set /use_sim_time for the other nodes). One thread owns the
+simulation (PyBullet is not shared between threads): ROS callbacks hand it their work and wait
+for the answer.
+
+Parameters: :data:`PARAMS` (every one is listed, with its default, in config/sim.yaml).
 """
 import math
-import queue
-import threading
 import time
 
+import actionlib
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import TransformStamped, TwistStamped
+from control_msgs.msg import GripperCommandAction, GripperCommandFeedback, GripperCommandResult
+from geometry_msgs.msg import TransformStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, JointState
-from std_msgs.msg import Bool, Float64, Header
+from std_msgs.msg import Float64MultiArray, Header
 from std_srvs.srv import Trigger, TriggerResponse
 
 from fastorient.ros.image_conversion import rgb_to_image
-from fastorient.ros.sim_commands import (CommandRejected, check_twist, check_wrist, joint_targets,
-                                         motion_command, pinhole_matrices, relative_pose)
+from fastorient.ros.node_params import (Param, at_least_one, non_negative, positive, read_params)
+from fastorient.ros.sim_commands import CommandRejected, check_motion, pinhole_matrices, rot_to_quaternion
 from fastorient.srv import (GetGroundTruth, GetGroundTruthResponse, ResetScene, ResetSceneResponse,
                             SimMotion, SimMotionResponse, StepSim, StepSimResponse)
 
-DT = 1.0 / 240.0
-#: Private parameters and their defaults (logged at start-up).
+
+def _yaw(value):
+    if value != "":
+        try:
+            ok = math.isfinite(float(value))
+        except ValueError:
+            ok = False
+        if not ok:
+            raise ValueError('must be "" (drawn from the seed) or a finite angle in rad')
+
+
+def _renderer(value):
+    if value not in ("auto", "tiny", "egl"):
+        raise ValueError("must be auto, tiny or egl")
+
+
+#: Private parameters, their defaults and checks (logged at start-up; config/sim.yaml lists them).
 PARAMS = {
-    "object": "banana",
-    "background": "beige",
-    "approach": "top",
-    "yaw": "",                 # [rad]; "" = drawn from the seed
-    "seed": 0,
-    "gui": False,
-    "renderer": "auto",        # auto | tiny | egl
-    "camera_rate": 15.0,       # [Hz] wrist camera (in simulated time)
-    "state_rate": 50.0,        # [Hz] joint_states and tf
-    "real_time_factor": 1.0,   # 0 = as fast as possible
-    "lockstep": False,
-    "publish_clock": False,
-    "twist_timeout": 0.5,      # [s] a twist older than this (simulated time) stops the arm
-    "max_twist_linear": 0.5,   # [m/s] faster twists are refused
-    "max_twist_angular": 2.0,  # [rad/s]
-    "twist_period": 4,         # physics steps per twist update (Jacobian recomputed)
-    "camera_frame": "wrist_camera_optical_frame",
-    "base_frame": "base_link",
-    "world_frame": "world",
-    "object_frame": "target_object",
-    "service_timeout": 60.0,   # [s] wall time a service waits for the simulation thread
+    "object": Param("banana", str, doc="the target object"),
+    "background": Param("beige", str, doc="the table's background"),
+    "approach": Param("top", str, doc="top | lateral | angulated | variable"),
+    "yaw": Param("", str, _yaw, '[rad] the object\'s yaw; "" = drawn from the seed'),
+    "seed": Param(0, int, non_negative, "places the object and the clutter"),
+    "gui": Param(False, bool, doc="open PyBullet's window"),
+    "renderer": Param("auto", str, _renderer, "auto | tiny | egl"),
+    "camera_rate": Param(15.0, float, positive, "[Hz] wrist camera (simulated time)"),
+    "state_rate": Param(50.0, float, positive, "[Hz] joint_states, tf and gripper feedback"),
+    "real_time_factor": Param(1.0, float, non_negative, "simulated s per wall s; 0 = as fast as possible"),
+    "lockstep": Param(False, bool, doc="simulated time advances only through the step service"),
+    "publish_clock": Param(False, bool, doc="publish /clock (always on in lock-step)"),
+    "command_timeout": Param(0.5, float, positive,
+                             "[s, simulated] a velocity command older than this stops the arm"),
+    "gripper_tolerance": Param(0.002, float, positive, "[m] a gripper goal is reached this close"),
+    "gripper_stall_speed": Param(0.01, float, positive, "[m/s] the gap changing slower: not moving"),
+    "gripper_stall_steps": Param(12, int, at_least_one, "physics steps not moving that make a stall"),
+    "gripper_timeout": Param(3.0, float, positive, "[s, simulated] a gripper goal ends then"),
+    "evaluation_services": Param(True, bool, doc="advertise reset_scene, get_ground_truth, motion, "
+                                                 "stop, hide_object, step"),
+    "camera_frame": Param("wrist_camera_optical_frame", str, doc="the image's frame_id"),
+    "base_frame": Param("base_link", str, doc="the robot's base frame"),
+    "world_frame": Param("world", str, doc="the world frame"),
+    "object_frame": Param("target_object", str, doc="the target's true pose (scoring only)"),
+    "service_timeout": Param(60.0, float, positive, "[s, wall] a call waits this long for the simulation"),
 }
 
-
-class _Stopped(Exception):
-    """Raised inside a motion's physics steps when `stop` (or a reset) interrupts it."""
-
-
-def _make_world(node, **kwargs):
-    """A SimWorld whose every physics step goes through ``node._after_step`` (pacing, topics)."""
-    from fastorient.sim.world import SimWorld
-
-    class _NodeWorld(SimWorld):
-        def step(self, n=1):
-            for _ in range(int(n)):
-                SimWorld.step(self, 1)
-                node._after_step()
-
-    return _NodeWorld(**kwargs)
+#: The evaluation's services (none with ~evaluation_services false).
+EVALUATION_SERVICES = ("reset_scene", "get_ground_truth", "motion", "stop", "hide_object", "step")
 
 
-class _Job:
-    def __init__(self, fn, in_motion_ok=False):
-        self.fn = fn
-        self.in_motion_ok = in_motion_ok
-        self.done = threading.Event()
-        self.result = None
-        self.error = None
+def _transform(stamp, parent, child, trans, quat):
+    t = TransformStamped()
+    t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = map(float, trans)
+    (t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
+     t.transform.rotation.w) = map(float, quat)
+    return t
+
+
+def _gripper_fields(msg, state, done=True):
+    msg.position, msg.effort = float(state.position), float(state.effort)
+    msg.stalled = bool(state.stalled) and done
+    msg.reached_goal = bool(state.reached_goal) and done
+    return msg
 
 
 class SimNode:
-    """Reads the private parameters, builds the world, and runs it on :meth:`run`'s thread.
+    """Reads the private parameters, builds the runner, and connects it to ROS.
 
     Raises:
         ValueError: a bad parameter or initial scene (the message says which).
     """
 
     def __init__(self):
-        cfg = {k: rospy.get_param("~" + k, v) for k, v in PARAMS.items()}
+        from fastorient.sim.runner import SimRunner
+
+        cfg = read_params(PARAMS, rospy.get_param, "sim_node", rospy.loginfo)
         self.cfg = cfg
-        for key in ("camera_rate", "state_rate", "twist_timeout", "max_twist_linear",
-                    "max_twist_angular", "service_timeout"):
-            cfg[key] = float(cfg[key])
-            if not (math.isfinite(cfg[key]) and cfg[key] > 0):
-                raise ValueError(f"~{key} must be a positive number, got {cfg[key]}")
-        cfg["real_time_factor"] = float(cfg["real_time_factor"])
-        if not (cfg["real_time_factor"] >= 0):
-            raise ValueError(f"~real_time_factor must be >= 0, got {cfg['real_time_factor']}")
-        cfg["twist_period"] = max(1, int(cfg["twist_period"]))
-        self.lockstep = bool(cfg["lockstep"])
-        self.publish_clock = bool(cfg["publish_clock"]) or self.lockstep
-        rospy.loginfo("sim_node: %s", ", ".join(f"{k}={cfg[k]!r}" for k in PARAMS))
-
-        self._jobs = queue.Queue()
-        self._cond = threading.Condition()
-        self._budget = 0            # lock-step: physics steps granted by `step`
-        self._interrupt = threading.Event()
-        self._in_motion = False
-        self._quiet = True          # no pacing or publishing (scene set-up)
-        self._clock_steps = 0
-        self._clock_epoch = time.time() if not self.lockstep else 1.0
-        self._wall0 = time.monotonic()
-        self._next_cam = 0.0
-        self._next_state = 0.0
-        self.frames = 0
-        self._twist = None          # (twist (6,), sim time received)
-        self._motion_seq = 0
-        self.executor = None
-
-        self.world = _make_world(self, gui=bool(cfg["gui"]), renderer=str(cfg["renderer"]))
-        yaw = None if cfg["yaw"] in ("", None) else float(cfg["yaw"])
-        self._do_reset(cfg["object"], cfg["background"], cfg["approach"], yaw, int(cfg["seed"]))
-        rospy.loginfo("sim_node: renderer %s, %s", self.world.renderer, self._scene_text())
+        self.lockstep = cfg["lockstep"]
+        if self.lockstep and not cfg["evaluation_services"]:
+            raise ValueError("~lockstep needs ~evaluation_services (the step service advances it)")
+        self.publish_clock = cfg["publish_clock"] or self.lockstep
+        self.runner = SimRunner(
+            gui=cfg["gui"], renderer=cfg["renderer"], real_time_factor=cfg["real_time_factor"],
+            lockstep=self.lockstep, camera_rate=cfg["camera_rate"], state_rate=cfg["state_rate"],
+            call_timeout=cfg["service_timeout"], should_stop=rospy.is_shutdown,
+            log=lambda text: rospy.logwarn("sim_node: %s", text),
+            driver_options={"command_timeout": cfg["command_timeout"],
+                            "gripper_tolerance": cfg["gripper_tolerance"],
+                            "stall_speed": cfg["gripper_stall_speed"],
+                            "stall_steps": cfg["gripper_stall_steps"],
+                            "gripper_timeout": cfg["gripper_timeout"]})
+        self.runner.claim()  # this thread runs the simulation: callbacks queue their work for it
+        self.world = self.runner.world
+        yaw = None if cfg["yaw"] == "" else float(cfg["yaw"])
+        self.runner.reset_scene(cfg["object"], cfg["background"], cfg["approach"], yaw, cfg["seed"])
+        rospy.loginfo("sim_node: renderer %s, %s", self.world.renderer, self.runner.scene_text())
 
         self.image_pub = rospy.Publisher("wrist_camera/image_raw", Image, queue_size=2)
         self.info_pub = rospy.Publisher("wrist_camera/camera_info", CameraInfo, queue_size=2)
@@ -159,232 +189,121 @@ class SimNode:
         self.tf = tf2_ros.TransformBroadcaster()
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
         self._publish_static()
+        self.runner.on_step = self._publish_clock if self.clock_pub is not None else None
+        self.runner.on_state = self._publish_state
+        self.runner.on_camera = self._publish_camera
+        self.runner.camera_wanted = lambda: (self.image_pub.get_num_connections() > 0
+                                             or self.info_pub.get_num_connections() > 0)
 
-        rospy.Subscriber("camera_twist", TwistStamped, self._on_twist, queue_size=1, tcp_nodelay=True)
-        rospy.Subscriber("joint_command", JointState, self._on_joint_command, queue_size=1)
-        rospy.Subscriber("wrist_command", Float64, self._on_wrist_command, queue_size=1)
-        rospy.Subscriber("gripper_command", Bool, self._on_gripper_command, queue_size=1)
-        rospy.Service("reset_scene", ResetScene, self._srv_reset)
-        rospy.Service("get_ground_truth", GetGroundTruth, self._srv_ground_truth)
-        rospy.Service("motion", SimMotion, self._srv_motion)
-        rospy.Service("stop", Trigger, self._srv_stop)
-        rospy.Service("hide_object", Trigger, self._srv_hide)
-        rospy.Service("step", StepSim, self._srv_step)
+        rospy.Subscriber("joint_group_vel_controller/command", Float64MultiArray, self._on_velocity,
+                         queue_size=1, tcp_nodelay=True)
+        self.gripper_server = actionlib.SimpleActionServer(
+            "gripper_controller/gripper_cmd", GripperCommandAction, execute_cb=self._gripper_execute,
+            auto_start=False)
+        self.gripper_server.start()
+        if cfg["evaluation_services"]:
+            rospy.Service("reset_scene", ResetScene, self._srv_reset)
+            rospy.Service("get_ground_truth", GetGroundTruth, self._srv_ground_truth)
+            rospy.Service("motion", SimMotion, self._srv_motion)
+            rospy.Service("stop", Trigger, self._srv_stop)
+            rospy.Service("hide_object", Trigger, self._srv_hide)
+            rospy.Service("step", StepSim, self._srv_step)
 
-    # ------------------------------------------------------------------ time
+    # ------------------------------------------------------------ publishing
     def sim_stamp(self):
         """The stamp of the current physics state."""
         if self.publish_clock:
-            return rospy.Time.from_sec(self._clock_epoch + self._clock_steps * DT)
+            return rospy.Time.from_sec(self.runner.clock)
         return rospy.Time.now()
 
-    def _after_step(self):
-        """Called after every physics step, also inside SimWorld's own motions."""
-        self._clock_steps += 1
-        if self._quiet:
-            return
-        if self.clock_pub is not None:
-            self.clock_pub.publish(Clock(clock=self.sim_stamp()))
-        self._publish_due()
-        if self._in_motion:
-            self._run_jobs(in_motion=True)
-        if self._in_motion and self._interrupt.is_set():
-            raise _Stopped()
-        self._pace()
-
-    def _pace(self):
-        if self.lockstep:
-            with self._cond:
-                self._budget -= 1
-                if self._budget <= 0:
-                    self._cond.notify_all()
-                # Inside a motion (or a twist period) wait here for more steps; between them the
-                # main loop waits, so that resets and other jobs can run.
-                while self._in_motion and self._budget <= 0 and not rospy.is_shutdown():
-                    if self._in_motion and self._interrupt.is_set():
-                        return
-                    self._cond.wait(0.05)
-                    self._run_jobs(in_motion=True)
-            return
-        rtf = self.cfg["real_time_factor"]
-        if rtf <= 0:
-            return
-        target = self._wall0 + self._clock_steps * DT / rtf
-        delay = target - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
-        elif delay < -0.5:  # far behind (a slow render under load): do not race to catch up
-            self._wall0 -= delay
-
-    def _lag(self):
-        """How far (s) the physics is behind the wall clock in real-time mode (0 otherwise)."""
-        rtf = self.cfg["real_time_factor"]
-        if self.lockstep or rtf <= 0 or self._quiet:
-            return 0.0
-        return time.monotonic() - (self._wall0 + self._clock_steps * DT / rtf)
-
-    # ------------------------------------------------------------ publishing
-    def _publish_due(self):
-        t = self.world.sim_time
-        if t + 1e-9 >= self._next_state or t < self._next_state - 1.0:
-            self._next_state = t + 1.0 / self.cfg["state_rate"]
-            self._publish_state()
-        if t + 1e-9 >= self._next_cam or t < self._next_cam - 1.0:
-            if self._lag() > 1.0 / self.cfg["camera_rate"]:
-                return  # real time first: a frame waits until the physics has caught up
-            if self.image_pub.get_num_connections() > 0 or self.info_pub.get_num_connections() > 0:
-                self._next_cam = t + 1.0 / self.cfg["camera_rate"]
-                self._publish_camera()
+    def _publish_clock(self):
+        self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(self.runner.clock)))
 
     def _publish_camera(self):
         header = Header(stamp=self.sim_stamp(), frame_id=self.cfg["camera_frame"])
-        rgb = self.world.camera_rgb()
-        msg = rgb_to_image(rgb, header=header)
+        msg = rgb_to_image(self.world.camera_rgb(), header=header)
         k, w, h = self.world.camera_intrinsics()
         info = CameraInfo(header=header, width=int(w), height=int(h), distortion_model="plumb_bob")
         info.K, info.D, info.R, info.P = pinhole_matrices(k)
         self.image_pub.publish(msg)
         self.info_pub.publish(info)
-        self.frames += 1
 
     def _publish_state(self):
         stamp = self.sim_stamp()
-        states = self.world.joint_states()
+        states = self.runner.driver.joint_states()
         js = JointState(header=Header(stamp=stamp))
         js.name = list(states)
-        js.position = [s[0] for s in states.values()]
-        js.velocity = [s[1] for s in states.values()]
-        js.effort = [s[2] for s in states.values()]
+        js.position = [float(s[0]) for s in states.values()]
+        js.velocity = [float(s[1]) for s in states.values()]
+        js.effort = [float(s[2]) for s in states.values()]
         self.joint_pub.publish(js)
-        base_pos, base_rot = self._base_pose()
-        cam = self.world.camera_pose()
-        t_cam = self._transform(stamp, self.cfg["base_frame"], self.cfg["camera_frame"],
-                                *relative_pose(base_pos, base_rot, cam.position, cam.rotation))
-        import pybullet as p
-        pos, quat = p.getBasePositionAndOrientation(self.world.object_id,
-                                                    physicsClientId=self.world.client)
-        t_obj = self._transform(stamp, self.cfg["world_frame"], self.cfg["object_frame"], pos, quat)
-        self.tf.sendTransform([t_cam, t_obj])
-
-    def _base_pose(self):
-        from fastorient.sim.scene import ROBOT_BASE, ROBOT_YAW
-        c, s = math.cos(ROBOT_YAW), math.sin(ROBOT_YAW)
-        return np.array(ROBOT_BASE, dtype=float), np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+        pos, quat = self.world.object_pose()
+        self.tf.sendTransform(_transform(stamp, self.cfg["world_frame"], self.cfg["object_frame"], pos, quat))
 
     def _publish_static(self):
-        pos, rot = self._base_pose()
-        t = self._transform(rospy.Time.now(), self.cfg["world_frame"], self.cfg["base_frame"],
-                            *relative_pose(np.zeros(3), np.eye(3), pos, rot))
-        self.static_tf.sendTransform(t)
+        from fastorient.sim.scene import ROBOT_BASE, ROBOT_YAW
+        c, s = math.cos(ROBOT_YAW), math.sin(ROBOT_YAW)
+        rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        self.static_tf.sendTransform(_transform(rospy.Time.now(), self.cfg["world_frame"],
+                                                self.cfg["base_frame"], ROBOT_BASE,
+                                                rot_to_quaternion(rot)))
 
-    @staticmethod
-    def _transform(stamp, parent, child, trans, quat):
-        t = TransformStamped()
-        t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
-        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = map(float, trans)
-        (t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
-         t.transform.rotation.w) = map(float, quat)
-        return t
-
-    # ------------------------------------------------------------- main loop
+    # ------------------------------------------------------------ main loop
     def run(self):
-        """The simulation thread: jobs, continuous commands and physics until shutdown."""
-        self._quiet = False
-        self._wall0 = time.monotonic() - self._clock_steps * DT / max(self.cfg["real_time_factor"], 1e-9)
-        while not rospy.is_shutdown():
-            self._run_jobs(in_motion=False)
-            if self.lockstep:
-                with self._cond:
-                    if self._budget <= 0:
-                        self._cond.wait(0.05)
-                        continue
-            twist = self._active_twist()
-            if twist is None:
-                self.world.step(1)
-                continue
-            self._in_motion = True
-            try:
-                self.world.apply_camera_twist(twist, self.cfg["twist_period"] * DT)
-            except _Stopped:
-                self._hold()
-            except ValueError as err:  # the world refused it: stop, keep running
-                rospy.logerr("sim_node: %s; stopping the twist", err)
-                self._hold()
-            finally:
-                self._in_motion = False
-        self.world.close()
+        """The simulation thread (this one) until shutdown."""
+        rospy.on_shutdown(self.runner.shutdown)
+        self.runner.run()
 
-    def _run_jobs(self, in_motion):
-        deferred = []
+    # ------------------------------------------------------- robot interface
+    def _on_velocity(self, msg):
+        try:
+            self.runner.command_velocity(list(msg.data))
+        except ValueError as err:
+            rospy.logerr_throttle(1.0, f"sim_node: joint_group_vel_controller/command refused: {err}; "
+                                       "holding still")
+        except RuntimeError:
+            pass  # shutting down
+
+    def _gripper_execute(self, goal):
+        server = self.gripper_server
+        position, effort = goal.command.position, goal.command.max_effort
+        try:
+            gid = self.runner.gripper_goal(position, effort)
+        except (ValueError, TimeoutError, RuntimeError) as err:
+            rospy.logerr("sim_node: gripper goal refused: %s", err)
+            server.set_aborted(self._gripper_result(), text=f"refused: {err}")
+            return
+        period = 1.0 / self.cfg["state_rate"]
         while True:
             try:
-                job = self._jobs.get_nowait()
-            except queue.Empty:
-                break
-            if in_motion and not job.in_motion_ok:
-                deferred.append(job)
-                continue
-            try:
-                job.result = job.fn()
-            except Exception as err:  # reported to the caller; the simulation keeps running
-                job.error = err
-            job.done.set()
-        for job in deferred:
-            self._jobs.put(job)
+                if server.is_preempt_requested() or rospy.is_shutdown():
+                    self.runner.gripper_cancel(gid)
+                    server.set_preempted(self._gripper_result(), text="canceled: the fingers stopped")
+                    return
+                state = self.runner.gripper_state()
+            except (TimeoutError, RuntimeError) as err:
+                server.set_aborted(GripperCommandResult(), text=str(err))
+                return
+            if state.goal_id != gid:
+                server.set_aborted(_gripper_fields(GripperCommandResult(), state, done=False),
+                                   text="ended by a scene reset")
+                return
+            if not state.active:
+                result = _gripper_fields(GripperCommandResult(), state)
+                text = f"{state.outcome}: gap {state.position:.4f} m, effort {state.effort:.1f} N"
+                if state.outcome in ("reached", "stalled"):
+                    server.set_succeeded(result, text=text)
+                else:
+                    server.set_aborted(result, text=text)
+                return
+            server.publish_feedback(_gripper_fields(GripperCommandFeedback(), state, done=False))
+            time.sleep(period)  # wall time: in lock-step the goal waits for granted steps
 
-    def _call(self, fn, in_motion_ok=False, timeout=None):
-        """Run ``fn`` on the simulation thread and return its result (or raise its error)."""
-        job = _Job(fn, in_motion_ok)
-        self._jobs.put(job)
-        with self._cond:
-            self._cond.notify_all()
-        if not job.done.wait(self.cfg["service_timeout"] if timeout is None else timeout):
-            raise TimeoutError("the simulation thread did not answer in time")
-        if job.error is not None:
-            raise job.error
-        return job.result
-
-    def _post(self, fn):
-        """Queue ``fn`` for the simulation thread without waiting (topic commands)."""
-        self._jobs.put(_Job(fn))
-        with self._cond:
-            self._cond.notify_all()
-
-    def _active_twist(self):
-        if self._twist is None:
-            return None
-        twist, t_recv = self._twist
-        if not np.any(twist) or self.world.sim_time - t_recv > self.cfg["twist_timeout"] \
-                or self.world.sim_time < t_recv:
-            self._hold()
-            return None
-        return twist
-
-    def _hold(self):
-        """Stop the arm where it is (position control on the measured joints)."""
-        self._twist = None
-        if self.world.robot is not None:
-            self.world.robot.set_arm_target(self.world.robot.arm_q())
-
-    # ------------------------------------------------------------ the scene
-    def _do_reset(self, obj, background, approach, yaw, seed):
-        self._quiet_prev = self._quiet
-        self._quiet = True
+    def _gripper_result(self):
         try:
-            spec = self.world.reset(obj or "banana", background or "beige", approach or "top",
-                                    yaw=yaw, seed=int(seed))
-        finally:
-            self._quiet = self._quiet_prev
-        from fastorient.eval.sim_driver import SimExecutor
-        self.executor = SimExecutor(self.world)
-        self._twist = None
-        self._next_cam = self._next_state = 0.0
-        return spec
-
-    def _scene_text(self):
-        s = self.world.scene
-        return (f"scene {s.object} on {s.background}, {s.approach} approach, yaw "
-                f"{math.degrees(s.yaw):.1f} deg, seed {s.seed}")
+            return _gripper_fields(GripperCommandResult(), self.runner.gripper_state())
+        except (TimeoutError, RuntimeError):
+            return GripperCommandResult()
 
     # ------------------------------------------------------------- services
     def _srv_reset(self, req):
@@ -393,34 +312,21 @@ class SimNode:
             rospy.logerr("sim_node: reset_scene refused: %s", message)
             return ResetSceneResponse(success=False, message=message)
         yaw = None if math.isnan(req.yaw) else float(req.yaw)
-        self._interrupt.set()  # a running motion ends first
         try:
-            self._call(lambda: self._reset_job(req.object, req.background, req.approach, yaw, req.seed))
+            self.runner.reset_scene(req.object, req.background, req.approach, yaw, req.seed)
         except (ValueError, RuntimeError, TimeoutError) as err:
             rospy.logerr("sim_node: reset_scene refused: %s", err)
             return ResetSceneResponse(success=False, message=str(err))
-        finally:
-            self._interrupt.clear()
-        text = self._scene_text()
+        text = self.runner.scene_text()
         rospy.loginfo("sim_node: %s", text)
         return ResetSceneResponse(success=True, message=text)
 
-    def _reset_job(self, obj, background, approach, yaw, seed):
-        from fastorient.sim.scene import place
-        place(obj or "banana", background or "beige", approach or "top", yaw, int(seed))  # check first
-        self._interrupt.clear()
-        self._do_reset(obj, background, approach, yaw, seed)
-
     def _srv_ground_truth(self, req):
         try:
-            return self._call(lambda: self._ground_truth(bool(req.with_mask)), in_motion_ok=True)
+            found = self.runner.ground_truth(with_mask=bool(req.with_mask))
         except (RuntimeError, ValueError, TimeoutError) as err:
             return GetGroundTruthResponse(success=False, message=str(err))
-
-    def _ground_truth(self, with_mask):
-        w = self.world
-        gt = w.ground_truth(with_mask=with_mask)
-        s = w.scene
+        gt, s = found["truth"], found["scene"]
         r = GetGroundTruthResponse(success=True, message="")
         r.object, r.background, r.approach = s.object, s.background, s.approach
         r.yaw, r.seed, r.round = float(s.yaw), int(s.seed), bool(gt.round)
@@ -435,131 +341,46 @@ class SimNode:
         (r.object_pose.orientation.x, r.object_pose.orientation.y, r.object_pose.orientation.z,
          r.object_pose.orientation.w) = map(float, gt.object_quaternion)
         r.wrist_angle = float(gt.wrist_angle)
-        r.insert_limit = float(self.executor.insert_limit())
-        r.sim_time = float(w.sim_time)
+        r.insert_limit = float(found["insert_limit"])
+        r.sim_time = float(found["sim_time"])
         return r
 
     def _srv_motion(self, req):
-        self._motion_seq += 1
         try:
-            o, q = req.pose.position, req.pose.orientation
-            cmd = motion_command(req.kind, req.value, self._motion_seq,
-                                 pose=((o.x, o.y, o.z), (q.x, q.y, q.z, q.w)))
+            fraction = check_motion(req.kind, req.value)
         except CommandRejected as err:
             rospy.logerr("sim_node: motion refused: %s", err)
             return SimMotionResponse(success=False, message=f"bad request: {err}")
         try:
-            ok, message = self._call(lambda: self._motion_job(cmd), timeout=self.cfg["service_timeout"])
+            ok, message = self.runner.reach(fraction)
         except (TimeoutError, RuntimeError, ValueError) as err:
             ok, message = False, str(err)
         if not ok:
-            rospy.logwarn("sim_node: motion %s(%g) failed: %s", cmd.kind.value, req.value, message)
+            rospy.logwarn("sim_node: motion REACH(%g) failed: %s", fraction, message)
         return SimMotionResponse(success=ok, message=message)
 
-    def _motion_job(self, cmd):
-        self._twist = None
-        self._in_motion = True
-        try:
-            self.executor.execute(cmd)
-        except _Stopped:
-            self._hold()
-            return False, "stopped"
-        finally:
-            self._in_motion = False
-        if self.executor.done_seq == cmd.seq:
-            return True, f"{cmd.kind.value} done"
-        return False, f"{cmd.kind.value} could not be done (out of reach or joint limits)"
-
     def _srv_stop(self, req):
-        self._interrupt.set()
         try:
-            self._call(self._hold)
-        except TimeoutError as err:
+            self.runner.stop()
+        except (TimeoutError, RuntimeError) as err:
             return TriggerResponse(success=False, message=str(err))
-        finally:
-            self._interrupt.clear()
         return TriggerResponse(success=True, message="stopped")
 
     def _srv_hide(self, req):
-        def hide():
-            import pybullet as p
-            w = self.world
-            # Below the floor, far from everything: the camera cannot see it, nothing touches it.
-            p.resetBasePositionAndOrientation(w.object_id, [5.0, 5.0, -20.0], [0, 0, 0, 1],
-                                              physicsClientId=w.client)
-            p.changeDynamics(w.object_id, -1, mass=0, physicsClientId=w.client)
         try:
-            self._call(hide, in_motion_ok=True)
+            self.runner.hide_object()
         except (RuntimeError, TimeoutError) as err:
             return TriggerResponse(success=False, message=str(err))
         return TriggerResponse(success=True, message="object hidden (reset_scene brings it back)")
 
     def _srv_step(self, req):
-        if not self.lockstep:
-            return StepSimResponse(success=False, message="not in lock-step mode (~lockstep false)",
-                                   sim_time=self.world.sim_time, frames=self.frames)
-        n = int(req.steps)
-        if not 1 <= n <= 24000:
-            return StepSimResponse(success=False, message=f"steps must be in 1..24000, got {n}",
-                                   sim_time=self.world.sim_time, frames=self.frames)
-        deadline = time.monotonic() + self.cfg["service_timeout"]
-        with self._cond:
-            self._budget += n
-            self._cond.notify_all()
-            while self._budget > 0 and time.monotonic() < deadline and not rospy.is_shutdown():
-                self._cond.wait(0.05)
-            ok = self._budget <= 0
-        return StepSimResponse(success=ok, message="" if ok else "timeout",
-                               sim_time=self.world.sim_time, frames=self.frames)
-
-    # ------------------------------------------------------------ commands
-    def _on_twist(self, msg):
         try:
-            twist = check_twist((msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z),
-                                (msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z),
-                                msg.header.frame_id, self.cfg["camera_frame"],
-                                self.cfg["max_twist_linear"], self.cfg["max_twist_angular"])
-        except CommandRejected as err:
-            rospy.logerr_throttle(1.0, f"sim_node: camera_twist refused: {err}; stopping")
-            self._post(self._hold)
-            return
-
-        def apply():
-            if self._in_motion:
-                return
-            self._twist = (twist, self.world.sim_time)
-        self._post(apply)
-
-    def _on_joint_command(self, msg):
-        from fastorient.sim.urdf_model import ARM_JOINTS
-
-        def apply():
-            r = self.world.robot
-            try:
-                q = joint_targets(msg.name, msg.position, r.arm_target, list(ARM_JOINTS), r.lower, r.upper)
-            except CommandRejected as err:
-                rospy.logerr(f"sim_node: joint_command refused: {err}")
-                return
-            self._twist = None
-            self.world.set_joint_targets(q)
-        self._post(apply)
-
-    def _on_wrist_command(self, msg):
-        def apply():
-            lower, upper, _ = self.world.wrist_limits()
-            try:
-                angle = check_wrist(msg.data, lower, upper)
-            except CommandRejected as err:
-                rospy.logerr(f"sim_node: wrist_command refused: {err}")
-                return
-            self._twist = None
-            self.world.set_wrist_angle(angle, wait=False)
-        self._post(apply)
-
-    def _on_gripper_command(self, msg):
-        close = bool(msg.data)
-        self._post(lambda: self.world.close_gripper(wait=False) if close
-                   else self.world.open_gripper(wait=False))
+            ok = self.runner.step(int(req.steps))
+            message = "" if ok else "timeout"
+        except ValueError as err:
+            ok, message = False, str(err)
+        return StepSimResponse(success=ok, message=message, sim_time=self.runner.sim_time,
+                               frames=self.runner.frames)
 
 
 def main():
@@ -571,3 +392,6 @@ def main():
         rospy.logfatal("sim_node: %s", err)
         raise SystemExit(1)
     node.run()
+
+
+__all__ = ["SimNode", "PARAMS", "EVALUATION_SERVICES", "main"]

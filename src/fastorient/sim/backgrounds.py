@@ -4,8 +4,8 @@ Names: ``beige`` (a beige wooden table), ``white`` (white surface and backdrop),
 cloth and backdrop), ``desk`` (a grey office desk with a black keyboard, mouse and mat, notebook
 and monitor), ``open_lab`` (a lab bench with clutter of many colours). :func:`build_background`
 creates the table (a textured top, legs), the floor, a back wall and the items in one PyBullet
-client; items are static and placed from the seed away from the object and from the approach
-corridor, so that they are seen but never touch the target.
+client (the world's ``BulletClient``); items are static and placed from the seed away from the
+object and from the approach corridor, so that they are seen but never touch the target.
 
 Textures are generated once (deterministic, so every run sees the same surface) and cached as
 PNG files under ``$XDG_CACHE_HOME/fastorient`` (or the temp dir), then loaded with
@@ -23,6 +23,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pybullet as p
+from pybullet_utils.bullet_client import BulletClient
 
 from fastorient.sim.names import require_name
 
@@ -125,23 +126,21 @@ def quad_mesh_file(name: str = "quad") -> Path:
     return _write_atomic(cache_dir() / f"quad_{name}_v1.obj", lambda tmp: tmp.write_text(text))
 
 
-def _static_box(client, half, pos, rgba, yaw=0.0, collide=True) -> int:
-    vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=rgba,
-                              specularColor=[0.1, 0.1, 0.1], physicsClientId=client)
-    col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client) if collide else -1
-    return p.createMultiBody(0, col, vis, pos, p.getQuaternionFromEuler((0, 0, yaw)),
-                             physicsClientId=client)
+def _static_box(bullet, half, pos, rgba, yaw=0.0, collide=True) -> int:
+    vis = bullet.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=rgba,
+                                   specularColor=[0.1, 0.1, 0.1])
+    col = bullet.createCollisionShape(p.GEOM_BOX, halfExtents=half) if collide else -1
+    return bullet.createMultiBody(0, col, vis, pos, bullet.getQuaternionFromEuler((0, 0, yaw)))
 
 
-def _static_cylinder(client, radius, length, pos, rgba) -> int:
-    vis = p.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=length, rgbaColor=rgba,
-                              specularColor=[0.1, 0.1, 0.1], physicsClientId=client)
-    col = p.createCollisionShape(p.GEOM_CYLINDER, radius=radius, height=length,
-                                 physicsClientId=client)
-    return p.createMultiBody(0, col, vis, pos, physicsClientId=client)
+def _static_cylinder(bullet, radius, length, pos, rgba) -> int:
+    vis = bullet.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=length, rgbaColor=rgba,
+                                   specularColor=[0.1, 0.1, 0.1])
+    col = bullet.createCollisionShape(p.GEOM_CYLINDER, radius=radius, height=length)
+    return bullet.createMultiBody(0, col, vis, pos)
 
 
-def table_top(client: int, name: str, table: Table = Table()) -> int:
+def table_top(bullet: BulletClient, name: str, table: Table = Table()) -> int:
     """Create the textured table top of background ``name`` (a static body).
 
     With the EGL plugin, a texture loaded after any body has been removed is not drawn, and
@@ -154,16 +153,15 @@ def table_top(client: int, name: str, table: Table = Table()) -> int:
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
     sx, sy = x1 - x0, y1 - y0
     # The top: a collision box whose upper face is the surface, and the textured quad on it.
-    col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[sx / 2, sy / 2, table.thickness / 2],
-                                 physicsClientId=client)
-    vis = p.createVisualShape(p.GEOM_MESH, fileName=str(quad_mesh_file(name)), meshScale=[sx, sy, 1],
-                              visualFramePosition=[0, 0, table.thickness / 2],
-                              physicsClientId=client)
-    top = p.createMultiBody(0, col, vis, [cx, cy, table.top_z - table.thickness / 2],
-                            physicsClientId=client)
-    tex = p.loadTexture(str(texture_file(name)), physicsClientId=client)
-    p.changeVisualShape(top, -1, textureUniqueId=tex, rgbaColor=[1, 1, 1, 1],
-                        specularColor=[0.05, 0.05, 0.05], physicsClientId=client)
+    col = bullet.createCollisionShape(p.GEOM_BOX,
+                                      halfExtents=[sx / 2, sy / 2, table.thickness / 2])
+    vis = bullet.createVisualShape(p.GEOM_MESH, fileName=str(quad_mesh_file(name)),
+                                   meshScale=[sx, sy, 1],
+                                   visualFramePosition=[0, 0, table.thickness / 2])
+    top = bullet.createMultiBody(0, col, vis, [cx, cy, table.top_z - table.thickness / 2])
+    tex = bullet.loadTexture(str(texture_file(name)))
+    bullet.changeVisualShape(top, -1, textureUniqueId=tex, rgbaColor=[1, 1, 1, 1],
+                             specularColor=[0.05, 0.05, 0.05])
     return top
 
 
@@ -172,30 +170,30 @@ def table_top_position(table: Table = Table()) -> list[float]:
     return [sum(table.x_range) / 2, sum(table.y_range) / 2, table.top_z - table.thickness / 2]
 
 
-def _table_frame(client: int, name: str, table: Table) -> list[int]:
+def _table_frame(bullet: BulletClient, name: str, table: Table) -> list[int]:
     x0, x1 = table.x_range
     y0, y1 = table.y_range
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
     sx, sy = x1 - x0, y1 - y0
     ids = []
     edge = (0.55, 0.52, 0.48, 1) if name != "dark" else (0.1, 0.1, 0.1, 1)
-    ids.append(_static_box(client, [sx / 2, sy / 2, table.thickness / 2 - 0.001],
+    ids.append(_static_box(bullet, [sx / 2, sy / 2, table.thickness / 2 - 0.001],
                            [cx, cy, table.top_z - table.thickness / 2 - 0.0015], edge, collide=False))
     for lx in (x0 + 0.06, x1 - 0.06):
         for ly in (y0 + 0.06, y1 - 0.06):
-            ids.append(_static_box(client, [0.03, 0.03, (table.top_z - table.thickness) / 2],
+            ids.append(_static_box(bullet, [0.03, 0.03, (table.top_z - table.thickness) / 2],
                                    [lx, ly, (table.top_z - table.thickness) / 2],
                                    (0.3, 0.3, 0.32, 1), collide=False))
     return ids
 
 
-def _room(client: int, name: str, table: Table) -> list[int]:
+def _room(bullet: BulletClient, name: str, table: Table) -> list[int]:
     look = _LOOKS[name]
-    floor = _static_box(client, [4, 4, 0.01], [0.5, 0, -0.01], look.floor_rgba)
-    walls = [_static_box(client, [0.02, 3, 1.5], [2.3, 0, 1.5], look.wall_rgba, collide=False),
-             _static_box(client, [0.02, 3, 1.5], [-1.3, 0, 1.5], look.wall_rgba, collide=False),
-             _static_box(client, [2, 0.02, 1.5], [0.5, 1.8, 1.5], look.wall_rgba, collide=False),
-             _static_box(client, [2, 0.02, 1.5], [0.5, -2.6, 1.5], look.wall_rgba, collide=False)]
+    floor = _static_box(bullet, [4, 4, 0.01], [0.5, 0, -0.01], look.floor_rgba)
+    walls = [_static_box(bullet, [0.02, 3, 1.5], [2.3, 0, 1.5], look.wall_rgba, collide=False),
+             _static_box(bullet, [0.02, 3, 1.5], [-1.3, 0, 1.5], look.wall_rgba, collide=False),
+             _static_box(bullet, [2, 0.02, 1.5], [0.5, 1.8, 1.5], look.wall_rgba, collide=False),
+             _static_box(bullet, [2, 0.02, 1.5], [0.5, -2.6, 1.5], look.wall_rgba, collide=False)]
     return [floor] + walls
 
 
@@ -204,27 +202,27 @@ def _free(xy, placed, keep_out, min_gap) -> bool:
         not f(xy) for f in keep_out)
 
 
-def _desk_items(client: int, table: Table, obj_xy, rng) -> list[int]:
+def _desk_items(bullet: BulletClient, table: Table, obj_xy, rng) -> list[int]:
     ox, oy = obj_xy
     z = table.top_z
     black = (0.05, 0.05, 0.06, 1)
     side = 1 if rng.uniform() < 0.5 else -1
     ids = [
         # keyboard with a few grey keys rows, to one side of the object
-        _static_box(client, [0.22, 0.07, 0.012], [ox + 0.02, oy + side * 0.25, z + 0.012], black,
+        _static_box(bullet, [0.22, 0.07, 0.012], [ox + 0.02, oy + side * 0.25, z + 0.012], black,
                     yaw=rng.uniform(-0.1, 0.1)),
         # mouse mat and mouse on the other side
-        _static_box(client, [0.11, 0.12, 0.0015], [ox + 0.03, oy - side * 0.30, z + 0.0015],
+        _static_box(bullet, [0.11, 0.12, 0.0015], [ox + 0.03, oy - side * 0.30, z + 0.0015],
                     (0.08, 0.08, 0.09, 1)),
-        _static_box(client, [0.05, 0.03, 0.017], [ox + 0.03, oy - side * 0.30, z + 0.02], black,
+        _static_box(bullet, [0.05, 0.03, 0.017], [ox + 0.03, oy - side * 0.30, z + 0.02], black,
                     yaw=rng.uniform(-0.4, 0.4)),
         # a black notebook beyond the object
-        _static_box(client, [0.075, 0.105, 0.008], [ox + 0.24, oy - side * 0.12, z + 0.008],
+        _static_box(bullet, [0.075, 0.105, 0.008], [ox + 0.24, oy - side * 0.12, z + 0.008],
                     (0.07, 0.07, 0.08, 1), yaw=rng.uniform(-0.3, 0.3)),
         # monitor: stand, neck, screen, far back
-        _static_box(client, [0.09, 0.12, 0.006], [ox + 0.50, oy, z + 0.006], black),
-        _static_box(client, [0.02, 0.03, 0.17], [ox + 0.52, oy, z + 0.18], black),
-        _static_box(client, [0.012, 0.30, 0.19], [ox + 0.50, oy, z + 0.42], black),
+        _static_box(bullet, [0.09, 0.12, 0.006], [ox + 0.50, oy, z + 0.006], black),
+        _static_box(bullet, [0.02, 0.03, 0.17], [ox + 0.52, oy, z + 0.18], black),
+        _static_box(bullet, [0.012, 0.30, 0.19], [ox + 0.50, oy, z + 0.42], black),
     ]
     return ids
 
@@ -239,7 +237,7 @@ _CLUTTER_COLOURS = [
 ]
 
 
-def _lab_clutter(client: int, table: Table, obj_xy, rng) -> list[int]:
+def _lab_clutter(bullet: BulletClient, table: Table, obj_xy, rng) -> list[int]:
     ox, oy = obj_xy
     z = table.top_z
     ids, placed = [], []
@@ -268,32 +266,32 @@ def _lab_clutter(client: int, table: Table, obj_xy, rng) -> list[int]:
             yaw = rng.uniform(0, math.pi)
             if in_corridor(xy, math.hypot(half[0], half[1])):
                 continue
-            ids.append(_static_box(client, half, [xy[0], xy[1], z + half[2]], colour, yaw=yaw))
+            ids.append(_static_box(bullet, half, [xy[0], xy[1], z + half[2]], colour, yaw=yaw))
         elif kind < 0.7:
             radius, length = rng.uniform(0.025, 0.045), rng.uniform(0.06, 0.22)
             if in_corridor(xy, radius):
                 continue
-            ids.append(_static_cylinder(client, radius, length, [xy[0], xy[1], z + length / 2],
+            ids.append(_static_cylinder(bullet, radius, length, [xy[0], xy[1], z + length / 2],
                                         colour))
         else:  # flat things: papers, folders (the fingers pass over them)
             half = [rng.uniform(0.08, 0.14), rng.uniform(0.06, 0.1), 0.002]
-            ids.append(_static_box(client, half, [xy[0], xy[1], z + 0.002], colour,
+            ids.append(_static_box(bullet, half, [xy[0], xy[1], z + 0.002], colour,
                                    yaw=rng.uniform(0, math.pi)))
         placed.append(xy)
     # A shelf with boxes at the back, seen in lateral views.
-    ids.append(_static_box(client, [0.12, 0.35, 0.22], [table.x_range[1] - 0.15, oy + 0.35, z + 0.22],
+    ids.append(_static_box(bullet, [0.12, 0.35, 0.22], [table.x_range[1] - 0.15, oy + 0.35, z + 0.22],
                            (0.55, 0.55, 0.58, 1)))
-    ids.append(_static_box(client, [0.08, 0.1, 0.06], [table.x_range[1] - 0.15, oy + 0.45, z + 0.5],
+    ids.append(_static_box(bullet, [0.08, 0.1, 0.06], [table.x_range[1] - 0.15, oy + 0.45, z + 0.5],
                            (0.15, 0.35, 0.75, 1)))
     return ids
 
 
-def build_background(client: int, name: str, object_xy: tuple[float, float], seed: int = 0,
-                     table: Table = Table()) -> list[int]:
+def build_background(bullet: BulletClient, name: str, object_xy: tuple[float, float],
+                     seed: int = 0, table: Table = Table()) -> list[int]:
     """Create background ``name`` (except the table top) around ``object_xy``; return the ids.
 
     Args:
-        client: PyBullet client id.
+        bullet: the simulation's PyBullet client (``pybullet_utils.bullet_client.BulletClient``).
         name: one of :data:`BACKGROUND_NAMES` (ValueError otherwise).
         object_xy: where the target object will be (items keep away from it).
         seed: places the items of ``desk`` and ``open_lab``.
@@ -301,9 +299,9 @@ def build_background(client: int, name: str, object_xy: tuple[float, float], see
     """
     require_name("background", name, BACKGROUND_NAMES)
     rng = np.random.default_rng(seed + 1000)
-    ids = _table_frame(client, name, table) + _room(client, name, table)
+    ids = _table_frame(bullet, name, table) + _room(bullet, name, table)
     if name == "desk":
-        ids += _desk_items(client, table, object_xy, rng)
+        ids += _desk_items(bullet, table, object_xy, rng)
     elif name == "open_lab":
-        ids += _lab_clutter(client, table, object_xy, rng)
+        ids += _lab_clutter(bullet, table, object_xy, rng)
     return ids

@@ -9,7 +9,8 @@ right, y down, optical axis z forward.
 Renderers: ``p.ER_TINY_RENDERER`` (CPU) or PyBullet's eglRenderer plugin (``"egl"``, OpenGL on
 Mesa's llvmpipe when there is no GPU). The plugin must be loaded before the scene's bodies are
 created: bodies made earlier are not drawn and come out as -1 in the segmentation buffer. Once it
-is loaded, every ``getCameraImage`` of that client goes through it.
+is loaded, every ``getCameraImage`` of that client goes through it. The camera renders through the
+world's one ``BulletClient`` (it never uses PyBullet's global client).
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ import math
 
 import numpy as np
 import pybullet as p
+from pybullet_utils.bullet_client import BulletClient
 
 from fastorient.sim.native_output import native_stdout_to_stderr
 
@@ -28,7 +30,7 @@ class WristCamera:
     """Pinhole camera rendering one PyBullet client.
 
     Args:
-        client: PyBullet client id.
+        bullet: the simulation's ``pybullet_utils.bullet_client.BulletClient``.
         width: image width (px).
         height: image height (px).
         diagonal_fov_deg: diagonal field of view (deg).
@@ -37,12 +39,12 @@ class WristCamera:
         renderer: ``p.ER_TINY_RENDERER`` or ``p.ER_BULLET_HARDWARE_OPENGL`` (the EGL plugin).
     """
 
-    def __init__(self, client: int, width: int = 640, height: int = 480,
+    def __init__(self, bullet: BulletClient, width: int = 640, height: int = 480,
                  diagonal_fov_deg: float = 75.0, near: float = 0.01, far: float = 6.0,
                  renderer: int = p.ER_TINY_RENDERER):
         if width <= 0 or height <= 0:
             raise ValueError(f"image size must be positive, got {width}x{height}")
-        self.client = client
+        self.bullet = bullet
         self.width = int(width)
         self.height = int(height)
         self.near = near
@@ -51,8 +53,8 @@ class WristCamera:
         half_diag = math.hypot(width, height) / 2
         focal = half_diag / math.tan(math.radians(diagonal_fov_deg) / 2)
         self.vertical_fov_deg = math.degrees(2 * math.atan(height / 2 / focal))
-        self.projection_matrix = p.computeProjectionMatrixFOV(
-            self.vertical_fov_deg, width / height, near, far, physicsClientId=client)
+        self.projection_matrix = bullet.computeProjectionMatrixFOV(
+            self.vertical_fov_deg, width / height, near, far)
 
     def intrinsics(self) -> np.ndarray:
         """The 3x3 camera matrix K derived from the projection matrix (pixel centres integer)."""
@@ -64,24 +66,22 @@ class WristCamera:
         cy = h / 2 * (1 + proj[1, 2]) - 0.5
         return np.array([[fx, 0.0, cx], [0.0, fy, cy], [0.0, 0.0, 1.0]])
 
-    @staticmethod
-    def view_matrix(position, rotation) -> list[float]:
+    def view_matrix(self, position, rotation) -> list[float]:
         """PyBullet view matrix of an optical frame (z forward, y down) at ``position``."""
         pos = np.asarray(position, dtype=float)
         rot = np.asarray(rotation, dtype=float)
-        return list(p.computeViewMatrix(pos.tolist(), (pos + rot[:, 2]).tolist(),
-                                        (-rot[:, 1]).tolist()))
+        return list(self.bullet.computeViewMatrix(pos.tolist(), (pos + rot[:, 2]).tolist(),
+                                                  (-rot[:, 1]).tolist()))
 
     def render(self, position, rotation, segmentation: bool = True):
         """Render RGB (HxWx3 uint8) and the segmentation buffer (HxW int32 body ids, or None)."""
         flags = 0 if segmentation else p.ER_NO_SEGMENTATION_MASK
         # The EGL plugin prints the GL vendor on the first draw of a scene (a few us to redirect).
         with native_stdout_to_stderr():
-            _, _, rgba, _, seg = p.getCameraImage(
+            _, _, rgba, _, seg = self.bullet.getCameraImage(
                 self.width, self.height, self.view_matrix(position, rotation), self.projection_matrix,
                 renderer=self.renderer, flags=flags, shadow=1, lightDirection=list(LIGHT_DIRECTION),
-                lightAmbientCoeff=0.55, lightDiffuseCoeff=0.5, lightSpecularCoeff=0.05,
-                physicsClientId=self.client)
+                lightAmbientCoeff=0.55, lightDiffuseCoeff=0.5, lightSpecularCoeff=0.05)
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3].copy()
         seg_img = (np.asarray(seg, dtype=np.int32).reshape(self.height, self.width)
                    if segmentation else None)

@@ -14,15 +14,12 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-
-def axial_wrap(angle: float) -> float:
-    """Wrap an axis angle (defined modulo pi) into (-pi/2, pi/2]."""
-    return math.pi / 2 - ((math.pi / 2 - angle) % math.pi)
+from fastorient.vision.axial import wrap_axial
 
 
 def segment_angle(uv0, uv1) -> float:
     """Image angle of the segment from pixel ``uv0`` to ``uv1`` (screen counter-clockwise)."""
-    return axial_wrap(math.atan2(-(uv1[1] - uv0[1]), uv1[0] - uv0[0]))
+    return wrap_axial(math.atan2(-(uv1[1] - uv0[1]), uv1[0] - uv0[0]))
 
 
 def mask_angle(mask: np.ndarray) -> float | None:
@@ -30,7 +27,7 @@ def mask_angle(mask: np.ndarray) -> float | None:
     m = cv2.moments(mask.astype(np.uint8), binaryImage=True)
     if m["m00"] < 1:
         return None
-    return axial_wrap(-0.5 * math.atan2(2 * m["mu11"], m["mu20"] - m["mu02"]))
+    return wrap_axial(-0.5 * math.atan2(2 * m["mu11"], m["mu20"] - m["mu02"]))
 
 
 @dataclass(frozen=True)
@@ -43,7 +40,8 @@ class GroundTruth:
         object_angle: long-axis angle in the wrist image from the model (rad, vision convention).
         gripper_angle: the perpendicular axis, where the fingers should close (rad).
         mask_angle: the same angle from the segmentation mask, None when not visible/rendered.
-        visible: the object's centre projects inside the image in front of the camera.
+        visible: the object's centre projects inside the image in front of the camera (False
+            while the object is hidden, see SimWorld.hide_object).
         centroid_px: (u, v) of the projected centre.
         area_px: segmentation mask area (px), None when no mask was rendered.
         distance: camera to object centre (m).

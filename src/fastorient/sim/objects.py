@@ -14,7 +14,7 @@ The paper's five simulated objects come first (``banana``, ``orange``, ``red_bot
 Usage::
 
     spec = get_object("banana")            # ValueError listing OBJECT_NAMES for a bad name
-    body = spawn_object(client_id, spec, (0.8, 0.0), yaw=0.3, surface_z=0.74)
+    body = spawn_object(bullet, spec, (0.8, 0.0), yaw=0.3, surface_z=0.74)   # a BulletClient
 """
 from __future__ import annotations
 
@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pybullet as p
+from pybullet_utils.bullet_client import BulletClient
 
 from fastorient.sim.backgrounds import cache_dir
 from fastorient.sim.names import require_name
@@ -271,12 +272,12 @@ def _shape_kwargs(parts: tuple[Part, ...], visual: bool = False) -> dict:
     return kw
 
 
-def spawn_object(client: int, spec: ObjectSpec, xy: tuple[float, float], yaw: float,
+def spawn_object(bullet: BulletClient, spec: ObjectSpec, xy: tuple[float, float], yaw: float,
                  surface_z: float) -> int:
     """Create ``spec`` as one rigid body resting on the surface at ``surface_z``.
 
     Args:
-        client: the PyBullet physics client id.
+        bullet: the simulation's PyBullet client (``pybullet_utils.bullet_client.BulletClient``).
         spec: the object.
         xy: world position of the object frame's origin on the surface (m).
         yaw: rotation about the world z axis (rad).
@@ -291,35 +292,35 @@ def spawn_object(client: int, spec: ObjectSpec, xy: tuple[float, float], yaw: fl
     com = np.array(spec.center)
     positions = [list(np.array(part.pos) - com) for part in parts]
     orns = [list(part.orn) for part in parts]
-    col = p.createCollisionShapeArray(collisionFramePositions=positions,
-                                      collisionFrameOrientations=orns,
-                                      physicsClientId=client, **kwargs)
-    vis = p.createVisualShapeArray(visualFramePositions=positions,
-                                   visualFrameOrientations=orns,
-                                   rgbaColors=[list(part.rgba) for part in parts],
-                                   physicsClientId=client, **_shape_kwargs(parts, visual=True))
-    quat = p.getQuaternionFromEuler((0.0, 0.0, yaw))
-    rot = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
+    col = bullet.createCollisionShapeArray(collisionFramePositions=positions,
+                                           collisionFrameOrientations=orns, **kwargs)
+    vis = bullet.createVisualShapeArray(visualFramePositions=positions,
+                                        visualFrameOrientations=orns,
+                                        rgbaColors=[list(part.rgba) for part in parts],
+                                        **_shape_kwargs(parts, visual=True))
+    quat = bullet.getQuaternionFromEuler((0.0, 0.0, yaw))
+    rot = np.array(bullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
     origin = np.array([xy[0], xy[1], surface_z + spec.rest_height() + 0.0005])
-    body = p.createMultiBody(baseMass=spec.mass, baseCollisionShapeIndex=col,
-                             baseVisualShapeIndex=vis, basePosition=list(origin + rot @ com),
-                             baseOrientation=quat, physicsClientId=client)
-    p.changeDynamics(body, -1, lateralFriction=spec.friction,
-                     rollingFriction=spec.rolling_friction,
-                     spinningFriction=spec.spinning_friction, physicsClientId=client)
+    body = bullet.createMultiBody(baseMass=spec.mass, baseCollisionShapeIndex=col,
+                                  baseVisualShapeIndex=vis, basePosition=list(origin + rot @ com),
+                                  baseOrientation=quat)
+    bullet.changeDynamics(body, -1, lateralFriction=spec.friction,
+                          rollingFriction=spec.rolling_friction,
+                          spinningFriction=spec.spinning_friction)
     return body
 
 
-def object_frame_pose(client: int, body: int, spec: ObjectSpec) -> tuple[np.ndarray, np.ndarray]:
+def object_frame_pose(bullet: BulletClient, body: int,
+                      spec: ObjectSpec) -> tuple[np.ndarray, np.ndarray]:
     """World pose (position, 3x3 rotation) of the object's own frame (not its centre of mass)."""
-    pos, quat = p.getBasePositionAndOrientation(body, physicsClientId=client)
-    rot = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
+    pos, quat = bullet.getBasePositionAndOrientation(body)
+    rot = np.array(bullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
     return np.array(pos) - rot @ np.array(spec.center), rot
 
 
-def long_axis_endpoints(client: int, body: int, spec: ObjectSpec) -> np.ndarray:
+def long_axis_endpoints(bullet: BulletClient, body: int, spec: ObjectSpec) -> np.ndarray:
     """The two world points (2x3) at the ends of the object's long axis, through its centre."""
-    origin, rot = object_frame_pose(client, body, spec)
+    origin, rot = object_frame_pose(bullet, body, spec)
     mid = origin + rot @ np.array(spec.center)
     axis = rot @ np.array(spec.axis)
     return np.stack([mid - axis * spec.half_length, mid + axis * spec.half_length])

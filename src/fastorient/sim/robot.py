@@ -5,14 +5,17 @@
 
 - joint-space control within the UR10's velocity and effort limits (position control), teleport
   (``reset_arm``) for scene set-up;
-- inverse kinematics with ``p.calculateInverseKinematics`` run in a private kinematic client
-  (a second DIRECT client with the same robot), so that the iterations never move the simulated
-  arm; forward kinematics and the Jacobian (``p.calculateJacobian``) of any link;
+- inverse kinematics with ``calculateInverseKinematics`` run in a private kinematic client
+  (a second DIRECT ``BulletClient`` with the same robot, owned by the UR10), so that the
+  iterations never move the simulated arm; forward kinematics and the Jacobian
+  (``calculateJacobian``) of any link;
 - the gripper: both prismatic fingers driven with the same target and force limit, plus a gear
   constraint that keeps them symmetric (PyBullet ignores URDF mimic tags);
-- the poses of ``camera_link`` (optical frame) and ``tcp_link``.
+- the poses of the camera's optical frame (``urdf_model.CAMERA_OPTICAL_FRAME``,
+  ``wrist_camera_optical_frame``) and ``tcp_link``.
 
-Every PyBullet call passes the client id; nothing uses PyBullet's global client.
+Every PyBullet call goes through a ``pybullet_utils.bullet_client.BulletClient`` (the world's,
+passed in, or the twin's own); nothing uses PyBullet's global client.
 """
 from __future__ import annotations
 
@@ -22,9 +25,11 @@ from pathlib import Path
 
 import numpy as np
 import pybullet as p
+from pybullet_utils.bullet_client import BulletClient
 
 from fastorient.sim import urdf_model
 from fastorient.sim.backgrounds import cache_dir
+from fastorient.sim.native_output import native_stdout_to_stderr
 
 ARM_JOINTS = urdf_model.ARM_JOINTS
 FINGER_JOINTS = urdf_model.FINGER_JOINTS
@@ -45,10 +50,6 @@ def urdf_path() -> Path:
     if not cached.exists():
         urdf_model.write_urdf(cached)
     return cached
-
-
-def _rot(quat) -> np.ndarray:
-    return np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
 
 
 def rot_to_quat(rot: np.ndarray) -> tuple[float, float, float, float]:
@@ -79,16 +80,15 @@ def rotation_error(r_a: np.ndarray, r_b: np.ndarray) -> float:
 class _Body:
     """Joint and link indices of one loaded copy of the robot."""
 
-    def __init__(self, client: int, base_pos, base_quat, path: Path):
-        self.client = client
+    def __init__(self, bullet: BulletClient, base_pos, base_quat, path: Path):
+        self.bullet = bullet
         flags = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_ENABLE_CACHED_GRAPHICS_SHAPES
-        self.id = p.loadURDF(str(path), base_pos, base_quat, useFixedBase=True, flags=flags,
-                             physicsClientId=client)
+        self.id = bullet.loadURDF(str(path), base_pos, base_quat, useFixedBase=True, flags=flags)
         self.joint = {}
         self.link = {"base_link": -1}
         self.movable = []
-        for j in range(p.getNumJoints(self.id, physicsClientId=client)):
-            info = p.getJointInfo(self.id, j, physicsClientId=client)
+        for j in range(self.bullet.getNumJoints(self.id)):
+            info = self.bullet.getJointInfo(self.id, j)
             self.joint[info[1].decode()] = j
             self.link[info[12].decode()] = j
             if info[2] != p.JOINT_FIXED:
@@ -98,49 +98,49 @@ class _Body:
 
     def set_q(self, q_arm, q_fingers=None):
         for j, v in zip(self.arm, q_arm):
-            p.resetJointState(self.id, j, float(v), 0.0, physicsClientId=self.client)
+            self.bullet.resetJointState(self.id, j, float(v), 0.0)
         if q_fingers is not None:
             for j, v in zip(self.fingers, q_fingers):
-                p.resetJointState(self.id, j, float(v), 0.0, physicsClientId=self.client)
+                self.bullet.resetJointState(self.id, j, float(v), 0.0)
 
     def link_pose(self, link: str) -> tuple[np.ndarray, np.ndarray]:
-        state = p.getLinkState(self.id, self.link[link], computeForwardKinematics=True,
-                               physicsClientId=self.client)
-        return np.array(state[4]), _rot(state[5])
+        state = self.bullet.getLinkState(self.id, self.link[link], computeForwardKinematics=True)
+        rot = np.array(self.bullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        return np.array(state[4]), rot
 
 
 class UR10:
     """The UR10 + gripper + camera in a client, with a private kinematic twin for IK.
 
     Args:
-        client: PyBullet client id of the simulation.
+        bullet: the simulation's ``BulletClient`` (the world's; the UR10 never disconnects it).
         base_position: world position of ``base_link``.
         base_yaw: world yaw of ``base_link`` (rad).
     """
 
-    def __init__(self, client: int, base_position=(0.0, 0.0, 0.0), base_yaw: float = 0.0):
-        self.client = client
+    def __init__(self, bullet: BulletClient, base_position=(0.0, 0.0, 0.0),
+                 base_yaw: float = 0.0):
+        self.bullet = bullet
         path = urdf_path()
         self.base_position = np.array(base_position, dtype=float)
-        self.base_quat = p.getQuaternionFromEuler((0.0, 0.0, base_yaw))
-        self.body = _Body(client, base_position, self.base_quat, path)
+        self.base_quat = self.bullet.getQuaternionFromEuler((0.0, 0.0, base_yaw))
+        self.body = _Body(bullet, base_position, self.base_quat, path)
         self.id = self.body.id
-        self._kin_client = p.connect(p.DIRECT)
-        self._kin = _Body(self._kin_client, base_position, self.base_quat, path)
+        with native_stdout_to_stderr():  # PyBullet echoes the connect options ("argv[0]=") on fd 1
+            self._kin_bullet: BulletClient | None = BulletClient(connection_mode=p.DIRECT)
+        self._kin = _Body(self._kin_bullet, base_position, self.base_quat, path)
         limits = [urdf_model.JOINT_LIMITS[n] for n in ARM_JOINTS]
         self.lower = np.array([l[0] for l in limits])
         self.upper = np.array([l[1] for l in limits])
         self.max_velocity = np.array([l[2] for l in limits])
         self.max_effort = np.array([l[3] for l in limits])
         for j in self.body.fingers:
-            p.changeDynamics(self.id, j, lateralFriction=1.5, spinningFriction=0.02,
-                             physicsClientId=client)
+            self.bullet.changeDynamics(self.id, j, lateralFriction=1.5, spinningFriction=0.02)
         # Keep the fingers symmetric: q_left = q_right (both open positive).
         left, right = self.body.fingers
-        self._gear = p.createConstraint(self.id, left, self.id, right, p.JOINT_GEAR, [1, 0, 0],
-                                        [0, 0, 0], [0, 0, 0], physicsClientId=client)
-        p.changeConstraint(self._gear, gearRatio=-1, erp=0.2, maxForce=200,
-                           physicsClientId=client)
+        self._gear = self.bullet.createConstraint(self.id, left, self.id, right, p.JOINT_GEAR,
+                                                  [1, 0, 0], [0, 0, 0], [0, 0, 0])
+        self.bullet.changeConstraint(self._gear, gearRatio=-1, erp=0.2, maxForce=200)
         self.arm_target = np.array(HOME_Q, dtype=float)
         self.finger_target = urdf_model.FINGER_TRAVEL
         self.reset_arm(HOME_Q)
@@ -149,30 +149,27 @@ class UR10:
     # ----------------------------------------------------------------- state
     def close(self) -> None:
         """Disconnect the kinematic twin (the simulation client belongs to the world)."""
-        if self._kin_client is not None and p.isConnected(self._kin_client):
-            p.disconnect(self._kin_client)
-        self._kin_client = None
+        if self._kin_bullet is not None and self._kin_bullet.isConnected():
+            self._kin_bullet.disconnect()
+        self._kin_bullet = None
 
     def arm_q(self) -> np.ndarray:
         """The six arm joint positions (rad)."""
-        return np.array([s[0] for s in p.getJointStates(self.id, self.body.arm,
-                                                        physicsClientId=self.client)])
+        return np.array([s[0] for s in self.bullet.getJointStates(self.id, self.body.arm)])
 
     def arm_qd(self) -> np.ndarray:
         """The six arm joint velocities (rad/s)."""
-        return np.array([s[1] for s in p.getJointStates(self.id, self.body.arm,
-                                                        physicsClientId=self.client)])
+        return np.array([s[1] for s in self.bullet.getJointStates(self.id, self.body.arm)])
 
     def finger_q(self) -> np.ndarray:
         """The two finger opening positions (m; 0 closed)."""
-        return np.array([s[0] for s in p.getJointStates(self.id, self.body.fingers,
-                                                        physicsClientId=self.client)])
+        return np.array([s[0] for s in self.bullet.getJointStates(self.id, self.body.fingers)])
 
     def joint_states(self) -> dict[str, tuple[float, float, float]]:
         """name -> (position, velocity, applied effort) for the eight movable joints."""
         names = list(ARM_JOINTS) + list(FINGER_JOINTS)
         idx = self.body.arm + self.body.fingers
-        states = p.getJointStates(self.id, idx, physicsClientId=self.client)
+        states = self.bullet.getJointStates(self.id, idx)
         return {n: (s[0], s[1], s[3]) for n, s in zip(names, states)}
 
     def link_pose(self, link: str) -> tuple[np.ndarray, np.ndarray]:
@@ -181,7 +178,7 @@ class UR10:
 
     def camera_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """World pose of the camera optical frame (z forward, x right, y down)."""
-        return self.body.link_pose("camera_link")
+        return self.body.link_pose(urdf_model.CAMERA_OPTICAL_FRAME)
 
     # --------------------------------------------------------------- control
     def reset_arm(self, q) -> None:
@@ -193,7 +190,7 @@ class UR10:
     def reset_fingers(self, opening: float) -> None:
         """Teleport both fingers to ``opening`` (m) and hold."""
         for j in self.body.fingers:
-            p.resetJointState(self.id, j, opening, 0.0, physicsClientId=self.client)
+            self.bullet.resetJointState(self.id, j, opening, 0.0)
         self.set_finger_target(opening)
 
     def set_arm_target(self, q, speed_scale: float = 1.0) -> None:
@@ -201,37 +198,40 @@ class UR10:
         q = np.clip(np.asarray(q, dtype=float), self.lower, self.upper)
         self.arm_target = q
         for j, target, vmax, effort in zip(self.body.arm, q, self.max_velocity, self.max_effort):
-            p.setJointMotorControl2(self.id, j, p.POSITION_CONTROL, targetPosition=float(target),
-                                    force=float(effort), maxVelocity=float(vmax * speed_scale),
-                                    positionGain=0.2, velocityGain=1.0, physicsClientId=self.client)
+            self.bullet.setJointMotorControl2(self.id, j, p.POSITION_CONTROL,
+                                              targetPosition=float(target), force=float(effort),
+                                              maxVelocity=float(vmax * speed_scale),
+                                              positionGain=0.2, velocityGain=1.0)
 
     def set_arm_velocity(self, qd) -> None:
         """Velocity-control the arm (rad/s, clipped to the velocity limits)."""
         qd = np.clip(np.asarray(qd, dtype=float), -self.max_velocity, self.max_velocity)
-        p.setJointMotorControlArray(self.id, self.body.arm, p.VELOCITY_CONTROL,
-                                    targetVelocities=qd.tolist(), forces=self.max_effort.tolist(),
-                                    physicsClientId=self.client)
+        self.bullet.setJointMotorControlArray(self.id, self.body.arm, p.VELOCITY_CONTROL,
+                                              targetVelocities=qd.tolist(),
+                                              forces=self.max_effort.tolist())
 
     def set_finger_target(self, opening: float, force: float = urdf_model.FINGER_FORCE) -> None:
         """Drive both fingers toward ``opening`` (m, clipped to 0..travel) with a force limit."""
         opening = float(np.clip(opening, 0.0, urdf_model.FINGER_TRAVEL))
         self.finger_target = opening
         for j in self.body.fingers:
-            p.setJointMotorControl2(self.id, j, p.POSITION_CONTROL, targetPosition=opening,
-                                    force=force, maxVelocity=urdf_model.FINGER_SPEED,
-                                    positionGain=0.3, physicsClientId=self.client)
+            self.bullet.setJointMotorControl2(self.id, j, p.POSITION_CONTROL,
+                                              targetPosition=opening, force=force,
+                                              maxVelocity=urdf_model.FINGER_SPEED, positionGain=0.3)
 
     # ------------------------------------------------------------ kinematics
-    def forward(self, q, link: str = "camera_link") -> tuple[np.ndarray, np.ndarray]:
+    def forward(self, q, link: str = urdf_model.CAMERA_OPTICAL_FRAME,
+                ) -> tuple[np.ndarray, np.ndarray]:
         """Forward kinematics of ``link`` at arm joints ``q`` (in the kinematic twin)."""
         self._kin.set_q(q)
         return self._kin.link_pose(link)
 
-    def inverse(self, position, rotation, q_seed=None, link: str = "camera_link",
-                tol_pos: float = 5e-4, tol_rot: float = math.radians(0.3)) -> np.ndarray | None:
+    def inverse(self, position, rotation, q_seed=None,
+                link: str = urdf_model.CAMERA_OPTICAL_FRAME, tol_pos: float = 5e-4,
+                tol_rot: float = math.radians(0.3)) -> np.ndarray | None:
         """Arm joints placing ``link`` at (position, rotation), near ``q_seed``; None if unreachable.
 
-        ``p.calculateInverseKinematics`` starts from the twin's current state, so the call is
+        ``calculateInverseKinematics`` starts from the twin's current state, so the call is
         repeated from its own answer until the pose error is within tolerance.
         """
         q = np.array(self.arm_q() if q_seed is None else q_seed, dtype=float)
@@ -241,9 +241,9 @@ class UR10:
         # plain damped least squares from the seed stays near it, and the limits are checked.
         for _ in range(12):
             self._kin.set_q(q)
-            sol = p.calculateInverseKinematics(
+            sol = self._kin.bullet.calculateInverseKinematics(
                 self._kin.id, self._kin.link[link], pos.tolist(), list(quat),
-                maxNumIterations=200, residualThreshold=1e-7, physicsClientId=self._kin_client)
+                maxNumIterations=200, residualThreshold=1e-7)
             q = np.array(sol[:6])
             got_pos, got_rot = self.forward(q, link)
             if (np.linalg.norm(got_pos - pos) < tol_pos
@@ -259,12 +259,12 @@ class UR10:
         names = ("forearm_link", "wrist_1_link", "wrist_2_link", "wrist_3_link", "tool0")
         return min(float(self._kin.link_pose(n)[0][2]) for n in names)
 
-    def jacobian(self, link: str = "camera_link") -> np.ndarray:
+    def jacobian(self, link: str = urdf_model.CAMERA_OPTICAL_FRAME) -> np.ndarray:
         """6x6 world-frame Jacobian [linear; angular] of ``link`` at the current arm joints."""
-        states = p.getJointStates(self.id, self.body.movable, physicsClientId=self.client)
+        states = self.bullet.getJointStates(self.id, self.body.movable)
         q_all = [s[0] for s in states]
         zeros = [0.0] * len(q_all)
-        lin, ang = p.calculateJacobian(self.id, self.body.link[link], [0.0, 0.0, 0.0], q_all,
-                                       zeros, zeros, physicsClientId=self.client)
+        lin, ang = self.bullet.calculateJacobian(self.id, self.body.link[link], [0.0, 0.0, 0.0],
+                                                 q_all, zeros, zeros)
         cols = [self.body.movable.index(j) for j in self.body.arm]
         return np.vstack([np.array(lin)[:, cols], np.array(ang)[:, cols]])

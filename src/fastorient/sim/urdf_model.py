@@ -14,9 +14,17 @@ model; the visuals put them back so that the arm looks like a UR10, without chan
 
 Gripper (fixed to ``tool0``, z along the approach): a palm, two prismatic fingers that close
 along tool x (each joint is 0 when closed and positive when opening; PyBullet ignores URDF
-mimic tags, so the simulator drives both and adds a gear constraint), a ``camera_link`` between
-the fingers (optical frame: z forward along the approach, x right = finger closing direction,
-y down) and a ``tcp_link`` between the finger pads.
+mimic tags, so the simulator drives both and adds a gear constraint), the wrist camera between
+the fingers and a ``tcp_link`` between the finger pads.
+
+Camera frames (REP 103 / REP 105 naming): :data:`CAMERA_LINK` (``wrist_camera_link``) is the
+camera's body frame (x forward along the optical axis = the approach, y left, z up) and carries
+the camera's housing; its fixed child :data:`CAMERA_OPTICAL_FRAME`
+(``wrist_camera_optical_frame``, rpy :data:`OPTICAL_RPY` = (-pi/2, 0, -pi/2) from the body frame)
+is the optical frame: z forward along the approach, x right = the fingers' closing direction =
+image right, y down = image down. The optical frame sits at :data:`CAMERA_Z` on the axis of
+``gripper_base_link`` with its axes parallel to that link's; renders, the Jacobian and the camera
+pose all use the optical frame.
 """
 from __future__ import annotations
 
@@ -67,6 +75,14 @@ FINGER_TRAVEL = 0.07     #: each finger opens 0..FINGER_TRAVEL (max gap 0.14 m)
 FINGER_FORCE = 60.0      #: N per finger
 FINGER_SPEED = 0.15      #: m/s per finger
 CAMERA_Z = 0.11          #: camera optical centre along tool z (between the fingers)
+CAMERA_LINK = "wrist_camera_link"                    #: camera body frame (x forward, y left, z up)
+CAMERA_OPTICAL_FRAME = "wrist_camera_optical_frame"  #: optical frame (z forward, x right, y down)
+#: The optical frame's rpy in the camera body frame (REP 103).
+OPTICAL_RPY = (-math.pi / 2, 0.0, -math.pi / 2)
+#: The camera body frame's rpy in gripper_base_link: the inverse of OPTICAL_RPY, so that the
+#: optical frame's axes are gripper_base_link's (body x = tool z, y = -tool x, z = -tool y).
+CAMERA_BODY_RPY = (math.pi / 2, -math.pi / 2, 0.0)
+CAMERA_MASS = 0.01       #: kg, split over the body frame and the optical frame (same origin)
 TCP_Z = PALM_Z + FINGER_LENGTH - 0.025  #: grasp point between the finger pads
 
 UR_GREY = "0.72 0.73 0.75 1"
@@ -200,10 +216,17 @@ def build_urdf() -> str:
             f'<axis xyz="{sign:g} 0 0"/><limit lower="0" upper="{FINGER_TRAVEL}" '
             f'velocity="{FINGER_SPEED}" effort="{FINGER_FORCE}"/>'
             f'<dynamics damping="0.5" friction="0.0"/></joint>')
-    # Camera (small black body behind the optical centre, out of its own view) and TCP.
-    parts.append(_link("camera_link", _box((0.03, 0.02, 0.015), (0, 0, -0.0075), color=PAD,
-                                            collide=False), 0.01, radius=0.01))
-    parts.append(_fixed("camera_joint", "gripper_base_link", "camera_link", (0, 0, CAMERA_Z)))
+    # Camera: the body frame carries the housing (a small black box behind the optical centre,
+    # out of its own view: 0.015 m along the optical axis, 0.03 m across the image, 0.02 m along
+    # image y); the optical frame shares its origin. Both links together weigh CAMERA_MASS.
+    frame_mass = 0.001
+    parts.append(_link(CAMERA_LINK, _box((0.015, 0.03, 0.02), (-0.0075, 0, 0), color=PAD,
+                                         collide=False), CAMERA_MASS - frame_mass, radius=0.01))
+    parts.append(_fixed("wrist_camera_joint", "gripper_base_link", CAMERA_LINK, (0, 0, CAMERA_Z),
+                        CAMERA_BODY_RPY))
+    parts.append(_link(CAMERA_OPTICAL_FRAME, "", frame_mass, radius=0.01))
+    parts.append(_fixed("wrist_camera_optical_joint", CAMERA_LINK, CAMERA_OPTICAL_FRAME,
+                        rpy=OPTICAL_RPY))
     parts.append(_link("tcp_link", "", 0.001, radius=0.01))
     parts.append(_fixed("tcp_joint", "gripper_base_link", "tcp_link", (0, 0, TCP_Z)))
     parts.append("</robot>")

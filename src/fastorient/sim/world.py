@@ -1,21 +1,28 @@
 """SimWorld: the ROS-free PyBullet simulation of the paper's V-REP set-up.
 
-A :class:`SimWorld` owns one PyBullet client (DIRECT by default, GUI on request) and never uses
-PyBullet's global client. It holds a UR10 with a two-finger gripper and a wrist camera between
-the fingers, a table with one of the paper's backgrounds, and one object of daily living.
-Physics runs at 240 Hz and only when asked: every method that moves something steps the
-simulation itself until the motion is done (lock-step), unless called with ``wait=False``, in
+A :class:`SimWorld` owns one PyBullet client (DIRECT by default, GUI on request): the
+``pybullet_utils.bullet_client.BulletClient`` ``world.bullet`` (``world.client`` is its integer
+id, for code that calls pybullet itself). Every PyBullet call of the simulator goes through that
+object (the robot, the camera, the backgrounds and the objects are handed it; only the robot's
+private IK twin has a client of its own), and nothing uses PyBullet's global client. It holds a
+UR10 with a two-finger gripper and a wrist camera between the fingers, a table with one of the
+paper's backgrounds, and one object of daily living. Physics runs at
+:data:`fastorient.sim.physics.PHYSICS_RATE` (240 Hz; ``TIME_STEP`` s a step) and only when asked:
+every method that moves something steps the simulation itself until the motion is done
+(lock-step), unless called with ``wait=False``, in
 which case it only sets the motor targets and the caller steps.
 
 API (the grasp supervisor, the sim node and the evaluation are written against it)::
 
     world = SimWorld(gui=False, renderer="auto")       # "auto" | "tiny" | "egl"
     spec = world.reset("banana", "beige", "top", yaw=None, seed=0)   # -> SceneSpec
-    world.step(n=1)                                    # n physics steps of 1/240 s
+    world.step(n=1)                                    # n physics steps of TIME_STEP = 1/240 s
     rgb = world.camera_rgb()                           # 480x640x3 uint8, wrist camera
     K, w, h = world.camera_intrinsics()                # from the projection matrix
     pose = world.camera_pose()                         # Pose(position, rotation, quaternion)
     gt = world.ground_truth()                          # GroundTruth (angle in image, held, lift)
+    pos, quat = world.object_pose()                    # target's world position (3,), (x,y,z,w)
+    world.hide_object()                                # target far below the floor, mass 0
     world.move_to_approach_start()                     # teleport to 0.35 m from the object
     world.move_along_approach(fraction)                # straight line, 0 = 0.35 m, 1 = 0.20 m
     world.set_wrist_angle(rad); world.wrist_angle()    # wrist_3, within its limits
@@ -27,9 +34,14 @@ API (the grasp supervisor, the sim node and the evaluation are written against i
     world.outside_rgb()                                # a view of the whole scene
     world.close()                                      # also a context manager
 
+``hide_object()`` takes the target out of the scene until the next ``reset()`` (which spawns it
+again): it is moved far below the floor (out of every view, touching nothing) and made static
+(mass 0) so that it stays there; its id stays valid, so ``object_pose()``, ``object_mask()``
+(empty) and ``ground_truth()`` (``visible`` False) still answer.
+
 The camera twist follows ViSP's camera frame: z forward along the optical axis, x right, y down;
 linear m/s, angular rad/s. It becomes joint velocities through the camera link's Jacobian
-(``p.calculateJacobian``), scaled down as a whole when a joint would exceed its velocity limit.
+(``calculateJacobian``), scaled down as a whole when a joint would exceed its velocity limit.
 
 Renderers: with ``"auto"`` the eglRenderer plugin is loaded and probed (a body drawn, found in the
 segmentation buffer); if that fails TinyRenderer is used. See ``bench/bench_sim.py`` for the
@@ -44,24 +56,28 @@ from dataclasses import dataclass
 
 import numpy as np
 import pybullet as p
+from pybullet_utils.bullet_client import BulletClient
 
 from fastorient.sim import urdf_model
 from fastorient.sim.approaches import Approach, make_approach
 from fastorient.sim.backgrounds import (BACKGROUND_NAMES, build_background, table_top,
                                          table_top_position)
 from fastorient.sim.camera import WristCamera
-from fastorient.sim.ground_truth import GroundTruth, mask_angle, segment_angle, axial_wrap
+from fastorient.sim.ground_truth import GroundTruth, mask_angle, segment_angle
 from fastorient.sim.names import require_name
 from fastorient.sim.native_output import native_stdout_to_stderr
 from fastorient.sim.objects import ObjectSpec, get_object, long_axis_endpoints, spawn_object
+from fastorient.sim.physics import TIME_STEP
 from fastorient.sim.robot import HOME_Q, UR10, rot_to_quat, rotation_error
 from fastorient.sim.scene import ROBOT_BASE, ROBOT_YAW, TABLE, SceneSpec, place
+from fastorient.vision.axial import wrap_axial
 
 LOG = logging.getLogger(__name__)
-TIME_STEP = 1.0 / 240.0
 RENDERERS = ("auto", "tiny", "egl")
 #: Largest change of any body coordinate or joint (m, rad) for which a render is reused.
 RENDER_TOLERANCE = 1e-5
+#: Where hide_object() puts the target: below the floor, far from the robot and the table.
+HIDDEN_POSITION = (5.0, 5.0, -20.0)
 
 # IK seeds that lead to an elbow-up arm for each kind of approach (tried in order).
 _IK_SEEDS = (
@@ -96,17 +112,23 @@ class SimWorld:
     def __init__(self, gui: bool = False, renderer: str = "auto", width: int = 640,
                  height: int = 480, diagonal_fov_deg: float = 75.0):
         require_name("renderer", renderer, RENDERERS)
-        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        # BulletClient connects with options "", which PyBullet's C code echoes ("argv[0]=") on fd 1.
+        with native_stdout_to_stderr():
+            self.bullet: BulletClient | None = BulletClient(
+                connection_mode=p.GUI if gui else p.DIRECT)
+        #: The client's integer id (for code that calls pybullet itself); None once closed.
+        self.client: int | None = self.bullet._client
         if self.client < 0:
             raise RuntimeError("could not connect to PyBullet")
         self._plugin = -1
         self.renderer = self._choose_renderer(renderer, gui)
         flag = p.ER_BULLET_HARDWARE_OPENGL if self.renderer == "egl" else p.ER_TINY_RENDERER
-        self.camera = WristCamera(self.client, width, height, diagonal_fov_deg, renderer=flag)
+        self.camera = WristCamera(self.bullet, width, height, diagonal_fov_deg, renderer=flag)
         self.robot: UR10 | None = None
         self.scene: SceneSpec | None = None
         self.object_spec: ObjectSpec | None = None
         self.object_id = -1
+        self._object_hidden = False
         self.approach: Approach | None = None
         self.steps = 0
         self._rest_z = 0.0
@@ -115,7 +137,7 @@ class SimWorld:
         # Every background's table top is made now and kept for the world's life: with the EGL
         # plugin a texture loaded after any body was removed is not drawn, and textures of
         # removed bodies are dropped (see backgrounds.table_top).
-        self._tables = {name: table_top(self.client, name, TABLE) for name in BACKGROUND_NAMES}
+        self._tables = {name: table_top(self.bullet, name, TABLE) for name in BACKGROUND_NAMES}
 
     # ------------------------------------------------------------ lifecycle
     def _choose_renderer(self, renderer: str, gui: bool) -> str:
@@ -124,12 +146,11 @@ class SimWorld:
         loader = pkgutil.get_loader("eglRenderer")
         if loader is not None:
             with native_stdout_to_stderr():
-                self._plugin = p.loadPlugin(loader.get_filename(), "_eglRendererPlugin",
-                                            physicsClientId=self.client)
+                self._plugin = self.bullet.loadPlugin(loader.get_filename(), "_eglRendererPlugin")
         if self._plugin >= 0 and self._quiet_probe_egl():
             return "egl"
         if self._plugin >= 0:
-            p.unloadPlugin(self._plugin, physicsClientId=self.client)
+            self.bullet.unloadPlugin(self._plugin)
             self._plugin = -1
         if renderer == "egl":
             raise RuntimeError("PyBullet's eglRenderer plugin could not be loaded or drew nothing")
@@ -143,18 +164,16 @@ class SimWorld:
 
     def _probe_egl(self) -> bool:
         # The plugin must draw a body and report it in the segmentation buffer.
-        vis = p.createVisualShape(p.GEOM_SPHERE, radius=0.2, rgbaColor=[1, 0, 0, 1],
-                                  physicsClientId=self.client)
-        body = p.createMultiBody(0, -1, vis, [0, 0, 0], physicsClientId=self.client)
-        view = p.computeViewMatrix([0, 0, 1], [0, 0, 0], [0, 1, 0])
-        proj = p.computeProjectionMatrixFOV(60, 4 / 3, 0.01, 5)
-        _, _, rgba, _, seg = p.getCameraImage(64, 48, view, proj,
-                                              renderer=p.ER_BULLET_HARDWARE_OPENGL,
-                                              physicsClientId=self.client)
+        vis = self.bullet.createVisualShape(p.GEOM_SPHERE, radius=0.2, rgbaColor=[1, 0, 0, 1])
+        body = self.bullet.createMultiBody(0, -1, vis, [0, 0, 0])
+        view = self.bullet.computeViewMatrix([0, 0, 1], [0, 0, 0], [0, 1, 0])
+        proj = self.bullet.computeProjectionMatrixFOV(60, 4 / 3, 0.01, 5)
+        _, _, rgba, _, seg = self.bullet.getCameraImage(64, 48, view, proj,
+                                                        renderer=p.ER_BULLET_HARDWARE_OPENGL)
         rgba = np.asarray(rgba, np.uint8).reshape(48, 64, 4)
         seg = np.asarray(seg).reshape(48, 64)
         # Start from a clean server (no textures were loaded yet, so this is safe with EGL).
-        p.resetSimulation(physicsClientId=self.client)
+        self.bullet.resetSimulation()
         return bool(seg[24, 32] == body and rgba[24, 32, 0] > 100 and rgba[24, 32, 2] < 80)
 
     def close(self) -> None:
@@ -162,11 +181,12 @@ class SimWorld:
         if self.robot is not None:
             self.robot.close()
             self.robot = None
-        if self.client is not None and p.isConnected(self.client):
+        if self.bullet is not None and self.bullet.isConnected():
             with native_stdout_to_stderr():
                 if self._plugin >= 0:
-                    p.unloadPlugin(self._plugin, physicsClientId=self.client)
-                p.disconnect(self.client)
+                    self.bullet.unloadPlugin(self._plugin)
+                self.bullet.disconnect()
+        self.bullet = None
         self.client = None
 
     def __enter__(self) -> "SimWorld":
@@ -202,19 +222,20 @@ class SimWorld:
             self.robot.close()
             self.robot = None
         self._clear()
-        p.setGravity(0, 0, -9.81, physicsClientId=self.client)
-        p.setTimeStep(TIME_STEP, physicsClientId=self.client)
-        p.setPhysicsEngineParameter(numSolverIterations=80, physicsClientId=self.client)
+        self.bullet.setGravity(0, 0, -9.81)
+        self.bullet.setTimeStep(TIME_STEP)
+        self.bullet.setPhysicsEngineParameter(numSolverIterations=80)
         self._show_table(spec.background)
-        build_background(self.client, spec.background, spec.object_xy, spec.seed, TABLE)
-        self.robot = UR10(self.client, ROBOT_BASE, ROBOT_YAW)
+        build_background(self.bullet, spec.background, spec.object_xy, spec.seed, TABLE)
+        self.robot = UR10(self.bullet, ROBOT_BASE, ROBOT_YAW)
         self.object_spec = get_object(spec.object)
-        self.object_id = spawn_object(self.client, self.object_spec, spec.object_xy, spec.yaw,
+        self.object_id = spawn_object(self.bullet, self.object_spec, spec.object_xy, spec.yaw,
                                       TABLE.top_z)
         self.scene = spec
+        self._object_hidden = False
         self.steps = 0
         self._frame_cache = None
-        centre = long_axis_endpoints(self.client, self.object_id, self.object_spec).mean(axis=0)
+        centre = long_axis_endpoints(self.bullet, self.object_id, self.object_spec).mean(axis=0)
         self.approach = make_approach(spec.approach, centre, TABLE.top_z, ROBOT_BASE[:2], spec.seed)
         self.move_to_approach_start()
         self.step(60)  # let the object settle on the table
@@ -225,27 +246,43 @@ class SimWorld:
         # Everything but the table tops goes: the EGL plugin drops a texture with the last body
         # using it and keeps stale ones across resetSimulation (see backgrounds.table_top).
         keep = set(self._tables.values())
-        for i in reversed(range(p.getNumConstraints(physicsClientId=self.client))):
-            p.removeConstraint(p.getConstraintUniqueId(i, physicsClientId=self.client),
-                               physicsClientId=self.client)
-        for i in reversed(range(p.getNumBodies(physicsClientId=self.client))):
-            body = p.getBodyUniqueId(i, physicsClientId=self.client)
+        for i in reversed(range(self.bullet.getNumConstraints())):
+            self.bullet.removeConstraint(self.bullet.getConstraintUniqueId(i))
+        for i in reversed(range(self.bullet.getNumBodies())):
+            body = self.bullet.getBodyUniqueId(i)
             if body not in keep:
-                p.removeBody(body, physicsClientId=self.client)
+                self.bullet.removeBody(body)
 
     def _show_table(self, background: str) -> None:
         for name, body in self._tables.items():
             pos = table_top_position(TABLE) if name == background else [0.0, 0.0, -50.0 - 5 * len(name)]
-            p.resetBasePositionAndOrientation(body, pos, [0, 0, 0, 1], physicsClientId=self.client)
+            self.bullet.resetBasePositionAndOrientation(body, pos, [0, 0, 0, 1])
 
     def _object_position(self) -> np.ndarray:
-        return np.array(p.getBasePositionAndOrientation(self.object_id,
-                                                        physicsClientId=self.client)[0])
+        return np.array(self.bullet.getBasePositionAndOrientation(self.object_id)[0])
+
+    def object_pose(self) -> tuple[np.ndarray, tuple[float, float, float, float]]:
+        """World pose of the target object's base: (position (3,), quaternion (x, y, z, w))."""
+        self._require_scene()
+        pos, quat = self.bullet.getBasePositionAndOrientation(self.object_id)
+        return np.array(pos, dtype=float), tuple(float(v) for v in quat)
+
+    def hide_object(self) -> None:
+        """Move the target far below the floor with mass 0: nothing sees or touches it.
+
+        It stays hidden until the next :meth:`reset`, which spawns it again.
+        """
+        self._require_scene()
+        self.bullet.resetBasePositionAndOrientation(self.object_id, list(HIDDEN_POSITION),
+                                                    [0, 0, 0, 1])
+        self.bullet.changeDynamics(self.object_id, -1, mass=0)
+        self._object_hidden = True
+        self._frame_cache = None
 
     def step(self, n: int = 1) -> None:
-        """Advance the physics by ``n`` steps of 1/240 s."""
+        """Advance the physics by ``n`` steps of ``TIME_STEP`` (1/240 s)."""
         for _ in range(int(n)):
-            p.stepSimulation(physicsClientId=self.client)
+            self.bullet.stepSimulation()
         self.steps += int(n)
 
     @property
@@ -266,15 +303,14 @@ class SimWorld:
 
     def _state_signature(self) -> np.ndarray:
         """Every body's base pose and the robot's joint positions: what a render depends on."""
-        c = self.client
+        b = self.bullet
         parts = []
-        for i in range(p.getNumBodies(physicsClientId=c)):
-            pos, orn = p.getBasePositionAndOrientation(p.getBodyUniqueId(i, physicsClientId=c),
-                                                       physicsClientId=c)
+        for i in range(b.getNumBodies()):
+            pos, orn = b.getBasePositionAndOrientation(b.getBodyUniqueId(i))
             parts.extend(pos)
             parts.extend(orn)
-        n = p.getNumJoints(self.robot.id, physicsClientId=c)
-        parts.extend(s[0] for s in p.getJointStates(self.robot.id, range(n), physicsClientId=c))
+        n = b.getNumJoints(self.robot.id)
+        parts.extend(s[0] for s in b.getJointStates(self.robot.id, range(n)))
         return np.asarray(parts, dtype=float)
 
     def _render(self, segmentation: bool) -> tuple[np.ndarray, np.ndarray | None]:
@@ -316,15 +352,17 @@ class SimWorld:
                     target=(0.55, 0.0, 0.92), fov_deg: float = 45.0) -> np.ndarray:
         """A view of the whole scene from outside (RGB uint8), for pictures."""
         self._require_scene()
-        view = p.computeViewMatrix(list(eye), list(target), [0, 0, 1])
-        proj = p.computeProjectionMatrixFOV(fov_deg, width / height, 0.02, 10)
+        view = self.bullet.computeViewMatrix(list(eye), list(target), [0, 0, 1])
+        proj = self.bullet.computeProjectionMatrixFOV(fov_deg, width / height, 0.02, 10)
         with native_stdout_to_stderr():
-            _, _, rgba, _, _ = p.getCameraImage(width, height, view, proj,
-                                                renderer=self.camera.renderer,
-                                                flags=p.ER_NO_SEGMENTATION_MASK, shadow=1,
-                                                lightDirection=[-0.4, -0.3, 1.0],
-                                                lightAmbientCoeff=0.55, lightDiffuseCoeff=0.5,
-                                                lightSpecularCoeff=0.05, physicsClientId=self.client)
+            _, _, rgba, _, _ = self.bullet.getCameraImage(width, height, view, proj,
+                                                          renderer=self.camera.renderer,
+                                                          flags=p.ER_NO_SEGMENTATION_MASK,
+                                                          shadow=1,
+                                                          lightDirection=[-0.4, -0.3, 1.0],
+                                                          lightAmbientCoeff=0.55,
+                                                          lightDiffuseCoeff=0.5,
+                                                          lightSpecularCoeff=0.05)
         return np.asarray(rgba, np.uint8).reshape(height, width, 4)[:, :, :3].copy()
 
     # --------------------------------------------------------- ground truth
@@ -332,22 +370,22 @@ class SimWorld:
         """The object's angle in the wrist image (model, and mask as a cross-check), held, lift."""
         self._require_scene()
         pose = self.camera_pose()
-        ends = long_axis_endpoints(self.client, self.object_id, self.object_spec)
+        ends = long_axis_endpoints(self.bullet, self.object_id, self.object_spec)
         uv, z = self.camera.project(ends, pose.position, pose.rotation)
         centre_uv, centre_z = self.camera.project(ends.mean(axis=0), pose.position, pose.rotation)
         cu, cv = float(centre_uv[0, 0]), float(centre_uv[0, 1])
         visible = bool(centre_z[0] > 0 and 0 <= cu < self.camera.width
-                       and 0 <= cv < self.camera.height)
+                       and 0 <= cv < self.camera.height) and not self._object_hidden
         angle = segment_angle(uv[0], uv[1]) if np.all(z > 0) else float("nan")
         m_angle, area = None, None
         if with_mask:
             mask = self.object_mask()
             area = int(mask.sum())
             m_angle = mask_angle(mask)
-        pos, quat = p.getBasePositionAndOrientation(self.object_id, physicsClientId=self.client)
+        pos, quat = self.bullet.getBasePositionAndOrientation(self.object_id)
         return GroundTruth(
             object_name=self.scene.object, round=self.object_spec.round, object_angle=angle,
-            gripper_angle=axial_wrap(angle + math.pi / 2) if math.isfinite(angle) else float("nan"),
+            gripper_angle=wrap_axial(angle + math.pi / 2) if math.isfinite(angle) else float("nan"),
             mask_angle=m_angle, visible=visible, centroid_px=(cu, cv), area_px=area,
             distance=float(np.linalg.norm(ends.mean(axis=0) - pose.position)),
             held=self.is_held(), lift_height=float(pos[2] - self._rest_z),
@@ -358,8 +396,8 @@ class SimWorld:
         """Both fingers touch the object with some normal force."""
         self._require_scene()
         for finger in self.robot.body.fingers:
-            contacts = p.getContactPoints(self.robot.id, self.object_id, linkIndexA=finger,
-                                          physicsClientId=self.client)
+            contacts = self.bullet.getContactPoints(self.robot.id, self.object_id,
+                                                    linkIndexA=finger)
             if not any(c[9] > 0.05 for c in contacts):
                 return False
         return True
@@ -444,8 +482,8 @@ class SimWorld:
         n = max(1, int(duration / TIME_STEP / 4))
         for k in range(1, n + 1):
             s = k / n
-            quat = p.getQuaternionSlerp(q0, q1, s, physicsClientId=self.client)
-            rot = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
+            quat = self.bullet.getQuaternionSlerp(q0, q1, s)
+            rot = np.array(self.bullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
             q = self._ik(start.position + s * (target - start.position), rot,
                          seeds=[self.robot.arm_target])
             if q is None:
@@ -499,7 +537,7 @@ class SimWorld:
             raise ValueError(f"dt must be positive, got {dt!r}")
         rot = self.camera_pose().rotation
         v_world = np.concatenate([rot @ twist[:3], rot @ twist[3:]])
-        jac = self.robot.jacobian("camera_link")
+        jac = self.robot.jacobian(urdf_model.CAMERA_OPTICAL_FRAME)
         damping = 1e-4
         qd = jac.T @ np.linalg.solve(jac @ jac.T + damping * np.eye(6), v_world)
         ratio = np.max(np.abs(qd) / self.robot.max_velocity)
@@ -533,8 +571,8 @@ class SimWorld:
         still = 0
         for _ in range(int(timeout / TIME_STEP)):
             self.step(1)
-            speeds = [s[1] for s in p.getJointStates(self.robot.id, self.robot.body.fingers,
-                                                     physicsClientId=self.client)]
+            speeds = [s[1] for s in self.bullet.getJointStates(self.robot.id,
+                                                               self.robot.body.fingers)]
             still = still + 1 if max(abs(v) for v in speeds) < 1e-3 else 0
             if still > 24 or np.all(self.robot.finger_q() < 1e-3):
                 break

@@ -35,7 +35,7 @@ class GazeConfig:
         center_radius: offsets below this (half-heights) give no lateral motion -- the target
             is centred; it also gates ``approach_speed``.
         approach_speed: forward speed (m/s) while the gaze is inside ``center_radius``; 0 keeps
-            the camera at its distance (the grasp's REACH stage does the approach).
+            the camera at its distance (the grasp's final approach comes after SERVO).
         dwell_radius: the gaze must stay within this distance (half-heights) of where the dwell
             started.
         dwell_time: seconds of dwell that request a grasp; 0 disables dwell grasping.

@@ -19,14 +19,32 @@ HALF_PI = math.pi / 2
 def wrap_axial(angle):
     """Wrap an axis angle (or an array of them) into (-pi/2, pi/2].
 
+    The project's one wrap of axis angles (MATLAB regionprops' Orientation convention): +pi/2 is
+    kept, -pi/2 becomes +pi/2. ``a + pi * floor((pi/2 - a) / pi)``, then one half turn more when
+    rounding put the result an ulp outside the range (e.g. just above -pi/2). The C++ servo
+    module's ``wrap_axial`` computes exactly the same. Non-finite input gives NaN.
+
     Args:
         angle: radians, scalar or array.
 
     Returns:
         The same axis expressed in (-pi/2, pi/2]; a float for a scalar input.
     """
+    if isinstance(angle, (float, int)):
+        a = float(angle)
+        if not math.isfinite(a):
+            return math.nan
+        wrapped = a + math.pi * math.floor((HALF_PI - a) / math.pi)
+        if wrapped > HALF_PI:
+            wrapped -= math.pi
+        elif wrapped <= -HALF_PI:
+            wrapped += math.pi
+        return wrapped
     a = np.asarray(angle, dtype=float)
-    wrapped = a + math.pi * np.floor((HALF_PI - a) / math.pi)
+    with np.errstate(invalid="ignore"):
+        wrapped = a + math.pi * np.floor((HALF_PI - a) / math.pi)
+        wrapped = np.where(wrapped > HALF_PI, wrapped - math.pi, wrapped)
+        wrapped = np.where(wrapped <= -HALF_PI, wrapped + math.pi, wrapped)
     if wrapped.ndim == 0:
         return float(wrapped)
     return wrapped

@@ -28,6 +28,9 @@ class SupervisorConfig:
             (m); 0 = no retry.
         object_centre_height: the height of a lying object's centre above the table (m): with the
             table plane it turns the target's image centroid into its distance at ORIENT.
+        level_tilt: a camera tilted more than this from straight down (rad) measures the distance
+            from where the object stands on the table (its lowest image point), not from its
+            centroid's ray, which meets the table far behind a tall object seen from the side.
         default_depth: the camera-to-object distance assumed when the camera pose or the table
             height is unknown (m).
         grasp_depth: camera-to-object-centre distance at which the fingers close (m): the TCP
@@ -66,6 +69,7 @@ class SupervisorConfig:
     n_frames: int = 15
     retry_backoff: float = 0.10
     object_centre_height: float = 0.02
+    level_tilt: float = math.radians(60.0)
     default_depth: float = 0.25
     grasp_depth: float = 0.055
     table_margin: float = 0.002

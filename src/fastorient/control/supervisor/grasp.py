@@ -26,9 +26,17 @@ class GraspStages:
         cfg = self.config
         self._enter(Stage.GRASP, t)
         depth = self.servo_stage.depth_estimate if self.servo_stage is not None else self._depth
-        distance = max(0.0, depth - cfg.grasp_depth)
         if obs.camera_position is None or obs.camera_rotation is None:
             return self._finish(Stage.ABORTED, t, "no camera pose (tf) for the final approach")
+        rot = np.asarray(obs.camera_rotation, dtype=float)
+        down = -float(rot[2, 2])
+        if obs.surface_z is not None and down > 0.5:
+            # The table plane says how far the object's centre is along the optical axis; the
+            # servo's area-based estimate is short when the target entered the view cut by the
+            # border (its first area was too small). The deeper of the two, bounded by the table.
+            above = float(obs.camera_position[2]) - float(obs.surface_z) - cfg.object_centre_height
+            depth = max(depth, above / down)
+        distance = max(0.0, depth - cfg.grasp_depth)
         if obs.surface_z is not None:
             opening = obs.gripper_opening / 2 if obs.gripper_opening is not None else urdf_model.FINGER_TRAVEL
             limit = gripper_geometry.insert_limit(obs.camera_position, obs.camera_rotation, obs.surface_z,
@@ -36,7 +44,6 @@ class GraspStages:
             distance = min(distance, limit)
         self._info.insert_distance = distance
         self._sub = "inserting"
-        rot = np.asarray(obs.camera_rotation, dtype=float)
         if distance <= 1e-4:
             self._sub = "closing"
             return self._motion(CommandKind.CLOSE_GRIPPER, message="close the gripper")

@@ -4,7 +4,10 @@ A mixin of :class:`~fastorient.control.supervisor.machine.GraspSupervisor`; the 
 
 The look takes ``n_frames`` fresh frames with the arm still and asks FastOrient for the axial
 median. Its distance to the object comes from the table plane: the ray through the target's
-centroid meets the plane ``object_centre_height`` above the table. Nothing found (or an object
+centroid meets the plane ``object_centre_height`` above the table; from a camera looking nearly
+level (more than ``level_tilt`` from straight down), where that ray meets the plane far behind a
+tall object, the object's lowest image point is where it stands on the table instead, and the
+centroid's ray is taken to that horizontal distance. Nothing found (or an object
 too long to fit once turned) backs the camera off along its optical axis once (``retry_backoff``)
 and looks again; nothing found again refuses the grasp with no wrist motion.
 """
@@ -71,7 +74,7 @@ class LookStages:
             return self._finish(Stage.ABORTED, t, f"nothing in view: FastOrient found no target in "
                                 f"{len(est.detections)} frames (no wrist motion); bring the object into view")
         centroid = self._centroid(est)
-        self._depth = self._look_depth(obs, centroid)
+        self._depth = self._look_depth(obs, centroid, self._foot(est))
         self._info.look_depth = self._depth
         self._info.object_angle = float(est.object_angle)
         self._info.gripper_angle = float(est.gripper_angle)
@@ -130,18 +133,34 @@ class LookStages:
         hits = [d for d in est.detections if d.found]
         return (float(np.median([d.centroid[0] for d in hits])), float(np.median([d.centroid[1] for d in hits])))
 
-    def _look_depth(self, obs, centroid):
-        """Camera-to-object distance: the centroid's ray meets the plane through a lying object's centre."""
+    @staticmethod
+    def _foot(est):
+        """The median bottom-centre pixel (u, v) of the target's bounding box: where it meets the table."""
+        hits = [d for d in est.detections if d.found]
+        return (float(np.median([d.bbox[0] + d.bbox[2] / 2.0 for d in hits])),
+                float(np.median([d.bbox[1] + d.bbox[3] for d in hits])))
+
+    def _look_depth(self, obs, centroid, foot):
+        """Camera-to-object distance from the table plane (see the module's docstring)."""
         cfg = self.config
         if obs.camera_position is None or obs.camera_rotation is None or obs.surface_z is None \
                 or obs.intrinsics is None:
             return cfg.default_depth
-        ray = grasp_geometry.pixel_ray(centroid[0], centroid[1], obs.intrinsics, obs.camera_rotation)
+        rot = np.asarray(obs.camera_rotation, dtype=float)
         pos = np.asarray(obs.camera_position, dtype=float)
-        hit = grasp_geometry.intersect_plane_z(pos, ray, float(obs.surface_z) + cfg.object_centre_height)
-        if hit is None:
-            return cfg.default_depth
-        depth = float(np.linalg.norm(hit - pos))
+        ray = grasp_geometry.pixel_ray(centroid[0], centroid[1], obs.intrinsics, rot)
+        depth = None
+        if grasp_geometry.tilt_from_vertical(rot) > cfg.level_tilt:
+            contact = grasp_geometry.intersect_plane_z(
+                pos, grasp_geometry.pixel_ray(foot[0], foot[1], obs.intrinsics, rot), float(obs.surface_z))
+            horizontal = float(np.hypot(ray[0], ray[1]))
+            if contact is not None and horizontal > 1e-3:
+                depth = float(np.hypot(*(contact[:2] - pos[:2]))) / horizontal
+        if depth is None:
+            hit = grasp_geometry.intersect_plane_z(pos, ray, float(obs.surface_z) + cfg.object_centre_height)
+            if hit is None:
+                return cfg.default_depth
+            depth = float(np.linalg.norm(hit - pos))
         return min(max(depth, cfg.servo_min_depth * 0.5), 2.0 * cfg.servo_max_depth)
 
     def _pregrasp_pose(self, obs, est, centroid):

@@ -1,0 +1,490 @@
+"""SimRunner: one thread that owns a SimWorld and its SimDriver, paced or in lock-step. No ROS.
+
+sim_node (fastorient.ros.sim_node) is a thin ROS face on this: it converts messages and calls
+the runner; everything about time and threads is here, where it is tested without a master.
+
+- **One owner.** PyBullet is not shared between threads. :meth:`run` is the simulation loop;
+  every other thread hands work to it with :meth:`call` (run a function there and wait for its
+  result or error) or :meth:`post` (do not wait). Before :meth:`run` starts, and when it is
+  never started (tests, scripts), :meth:`call` runs the function at once on the calling thread.
+- **Physics and drivers.** Each pass of the loop advances one physics step
+  (:data:`~fastorient.sim.physics.TIME_STEP`); after every physics step -- also inside the
+  world's own blocking motions -- the :class:`~fastorient.sim.driver.SimDriver` ends stale
+  velocity commands and finished gripper goals (``driver.after_step``), then the hooks run.
+- **Pacing.** ``real_time_factor`` 1 keeps simulated time with the wall clock (2 = twice as
+  fast, 0 = as fast as it goes); rendering a frame takes tens of ms, after which the physics
+  catches up, so simulated and wall time agree on average. Real time comes first: while the
+  physics is more than one camera period behind the clock (a slow render on a loaded machine),
+  a due frame waits, so the camera rate drops instead of the simulation slowing down; more than
+  0.5 s behind, the runner does not race to catch up.
+- **Lock-step.** With ``lockstep`` the physics advances only by steps granted with :meth:`step`
+  (which waits until they are done); a blocking motion (:meth:`reach`) needs steps granted from
+  another thread while it runs.
+- **Hooks** (set by the owner; run on the simulation thread): ``on_step()`` after every physics
+  step (e.g. /clock), ``on_state()`` at ``state_rate`` (joint states, tf), ``on_camera()`` at
+  ``camera_rate`` while ``camera_wanted()`` (someone listens); all in simulated time.
+- **Evaluation only:** :meth:`reset_scene`, :meth:`ground_truth`, :meth:`hide_object`,
+  :meth:`reach` (the evaluation's scripted approach), :meth:`stop`. A stop or a reset ends a
+  running blocking motion first.
+
+API::
+
+    runner = SimRunner(renderer="tiny", real_time_factor=1.0, lockstep=False)
+    runner.reset_scene("banana", "beige", "top", yaw=None, seed=0)  # -> SceneSpec
+    runner.on_state = publish_joint_states                        # hooks, then
+    threading.Thread(target=runner.run).start()                   # the simulation thread
+    runner.command_velocity(qd6)          # ValueError at once for a bad command (arm holds)
+    gid = runner.gripper_goal(0.0, 40.0)  # -> goal id; runner.gripper_state() -> GripperState
+    runner.gripper_cancel(gid)
+    runner.shutdown()
+"""
+from __future__ import annotations
+
+import logging
+import math
+import queue
+import threading
+import time
+from typing import Callable, Optional
+
+from fastorient.sim.driver import SimDriver
+from fastorient.sim.physics import PHYSICS_RATE, TIME_STEP
+
+LOG = logging.getLogger(__name__)
+#: The most physics steps one :meth:`SimRunner.step` call grants (100 simulated seconds).
+MAX_GRANT = int(100 * PHYSICS_RATE)
+
+
+class Stopped(Exception):
+    """Raised inside a blocking motion's physics steps when a stop or a reset interrupts it."""
+
+
+class _Job:
+    def __init__(self, fn, in_motion_ok=False, waited=True):
+        self.fn = fn
+        self.in_motion_ok = in_motion_ok
+        self.waited = waited
+        self.done = threading.Event()
+        self.result = None
+        self.error = None
+
+
+def _make_world(runner, **kwargs):
+    """A SimWorld whose every physics step goes through ``runner._after_step``."""
+    from fastorient.sim.world import SimWorld
+
+    class _RunnerWorld(SimWorld):
+        def step(self, n=1):
+            for _ in range(int(n)):
+                SimWorld.step(self, 1)
+                runner._after_step()
+
+    return _RunnerWorld(**kwargs)
+
+
+class SimRunner:
+    """The simulation thread's state: world, driver, job queue, pacing, lock-step budget.
+
+    Args:
+        gui, renderer: for the SimWorld ("auto" | "tiny" | "egl").
+        real_time_factor: simulated seconds per wall second (0 = as fast as possible).
+        lockstep: physics only through :meth:`step`.
+        camera_rate: [Hz, simulated] ``on_camera`` calls.
+        state_rate: [Hz, simulated] ``on_state`` calls.
+        call_timeout: [s, wall] how long :meth:`call` waits for the simulation thread.
+        clock_epoch: simulated clock at the start (s); None: the wall time now, or 1.0 in
+            lock-step (a clock that starts near zero, as /use_sim_time expects).
+        driver_options: keyword arguments of :class:`SimDriver` (command_timeout, ...).
+        should_stop: ``f() -> bool``, polled by the loops (e.g. rospy.is_shutdown).
+        log: ``f(message)`` for warnings from the simulation thread (default: logging).
+
+    Raises:
+        ValueError: a bad rate or option.
+    """
+
+    def __init__(self, gui: bool = False, renderer: str = "auto", real_time_factor: float = 1.0,
+                 lockstep: bool = False, camera_rate: float = 15.0, state_rate: float = 50.0,
+                 call_timeout: float = 60.0, clock_epoch: Optional[float] = None,
+                 driver_options: Optional[dict] = None,
+                 should_stop: Optional[Callable[[], bool]] = None,
+                 log: Optional[Callable[[str], None]] = None):
+        for name, value in (("camera_rate", camera_rate), ("state_rate", state_rate),
+                            ("call_timeout", call_timeout)):
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+        if not (math.isfinite(real_time_factor) and real_time_factor >= 0):
+            raise ValueError(f"real_time_factor must be a finite number >= 0, got {real_time_factor!r}")
+        self.real_time_factor = float(real_time_factor)
+        self.lockstep = bool(lockstep)
+        self.camera_rate = float(camera_rate)
+        self.state_rate = float(state_rate)
+        self.call_timeout = float(call_timeout)
+        self._external_stop = should_stop or (lambda: False)
+        self._shutdown = threading.Event()
+        self.log = log or LOG.warning
+        self.on_step: Optional[Callable[[], None]] = None
+        self.on_state: Optional[Callable[[], None]] = None
+        self.on_camera: Optional[Callable[[], None]] = None
+        self.camera_wanted: Callable[[], bool] = lambda: True
+
+        self._jobs: queue.Queue = queue.Queue()
+        self._cond = threading.Condition()
+        self._budget = 0              # lock-step: physics steps granted and not yet done
+        self._interrupt = threading.Event()
+        self._in_motion = False       # a blocking motion (reach) is running
+        self._quiet = False           # True: no hooks, pacing or jobs (scene set-up)
+        self._owner: Optional[int] = None  # the simulation thread, once run() has started
+        self._closed = False          # run() has ended (the world is closed)
+        self._clock_steps = 0
+        self.clock_epoch = float(clock_epoch) if clock_epoch is not None else (
+            1.0 if self.lockstep else time.time())
+        self._wall0 = time.monotonic()
+        self._next_cam = 0.0
+        self._next_state = 0.0
+        self.frames = 0
+        self.world = _make_world(self, gui=bool(gui), renderer=str(renderer))
+        self.driver = SimDriver(self.world, **(driver_options or {}))
+
+    # ------------------------------------------------------------------ time
+    @property
+    def sim_time(self) -> float:
+        """Simulated seconds since the last scene reset."""
+        return self.world.sim_time
+
+    @property
+    def clock(self) -> float:
+        """The simulated clock (s): ``clock_epoch`` plus every physics step since the start."""
+        return self.clock_epoch + self._clock_steps * TIME_STEP
+
+    @property
+    def in_motion(self) -> bool:
+        """A blocking motion (:meth:`reach`) is running."""
+        return self._in_motion
+
+    def should_stop(self) -> bool:
+        return self._shutdown.is_set() or bool(self._external_stop())
+
+    def shutdown(self) -> None:
+        """End :meth:`run` (and a running motion) soon; run() closes the world."""
+        self._shutdown.set()
+        self._interrupt.set()
+        with self._cond:
+            self._cond.notify_all()
+
+    def _after_step(self) -> None:
+        """After every physics step, also inside the world's own motions."""
+        self._clock_steps += 1
+        if self._quiet:
+            return
+        self.driver.after_step()
+        if self.on_step is not None:
+            self.on_step()
+        self._publish_due()
+        if self._in_motion:
+            self._run_jobs(in_motion=True)
+            if self._interrupt.is_set():
+                raise Stopped()
+        self._pace()
+
+    def _pace(self) -> None:
+        if self.lockstep:
+            with self._cond:
+                self._budget -= 1
+                if self._budget <= 0:
+                    self._cond.notify_all()
+                # Inside a motion wait here for more steps; between them the main loop waits,
+                # so that resets and other jobs can run.
+                while self._in_motion and self._budget <= 0 and not self.should_stop():
+                    if self._interrupt.is_set():
+                        raise Stopped()  # before the motion takes an ungranted step
+                    self._cond.wait(0.05)
+                    self._run_jobs(in_motion=True)
+            return
+        rtf = self.real_time_factor
+        if rtf <= 0:
+            return
+        delay = self._wall0 + self._clock_steps * TIME_STEP / rtf - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        elif delay < -0.5:  # far behind (a slow render under load): do not race to catch up
+            self._wall0 -= delay
+
+    def lag(self) -> float:
+        """How far (s) the physics is behind the wall clock in real-time mode (0 otherwise)."""
+        rtf = self.real_time_factor
+        if self.lockstep or rtf <= 0 or self._quiet:
+            return 0.0
+        return time.monotonic() - (self._wall0 + self._clock_steps * TIME_STEP / rtf)
+
+    def _publish_due(self) -> None:
+        t = self.world.sim_time
+        if t + 1e-9 >= self._next_state or t < self._next_state - 1.0:
+            self._next_state = t + 1.0 / self.state_rate
+            if self.on_state is not None:
+                self.on_state()
+        if self.on_camera is not None and (t + 1e-9 >= self._next_cam or t < self._next_cam - 1.0):
+            if self.lag() > 1.0 / self.camera_rate:
+                return  # real time first: a frame waits until the physics has caught up
+            if self.camera_wanted():
+                self._next_cam = t + 1.0 / self.camera_rate
+                self.on_camera()
+                self.frames += 1
+
+    # ------------------------------------------------------------- the loop
+    def claim(self) -> None:
+        """Make the calling thread the simulation thread now, before :meth:`run` (which it must
+        call later): from here on other threads' calls queue and wait for run()."""
+        self._owner = threading.get_ident()
+
+    def run(self) -> None:
+        """The simulation thread: jobs and physics until :meth:`shutdown` or ``should_stop``."""
+        if self._owner is not None and self._owner != threading.get_ident():
+            raise RuntimeError("run() must be called from the thread that claimed the simulation")
+        self._owner = threading.get_ident()
+        self._wall0 = time.monotonic() - self._clock_steps * TIME_STEP / max(self.real_time_factor, 1e-9)
+        try:
+            while not self.should_stop():
+                self._run_jobs(in_motion=False)
+                if self.lockstep:
+                    with self._cond:
+                        if self._budget <= 0:
+                            self._cond.wait(0.05)
+                            continue
+                self.world.step(1)
+        finally:
+            self._closed = True
+            self._fail_pending(RuntimeError("the simulation has stopped"))
+            self.world.close()
+
+    def _run_jobs(self, in_motion: bool) -> None:
+        deferred = []
+        while True:
+            try:
+                job = self._jobs.get_nowait()
+            except queue.Empty:
+                break
+            if in_motion and not job.in_motion_ok:
+                deferred.append(job)
+                continue
+            try:
+                job.result = job.fn()
+            except Stopped as err:  # a job that stepped the world inside a stopped motion
+                job.error = RuntimeError("stopped")
+                job.done.set()
+                raise err
+            except Exception as err:  # reported to the caller; the simulation keeps running
+                job.error = err
+                if not job.waited:
+                    self.log(f"sim runner: {err}")
+            job.done.set()
+        for job in deferred:
+            self._jobs.put(job)
+
+    def _fail_pending(self, err) -> None:
+        while True:
+            try:
+                job = self._jobs.get_nowait()
+            except queue.Empty:
+                return
+            job.error = err
+            job.done.set()
+
+    def _running_elsewhere(self) -> bool:
+        return self._owner is not None and self._owner != threading.get_ident()
+
+    def call(self, fn, in_motion_ok: bool = False, timeout: Optional[float] = None):
+        """Run ``fn()`` on the simulation thread and return its result (or raise its error).
+
+        Args:
+            fn: the work; it may use the world and the driver.
+            in_motion_ok: may run between the steps of a blocking motion (else it waits for
+                the motion's end).
+            timeout: [s, wall] default ``call_timeout``.
+
+        Raises:
+            TimeoutError: the simulation thread did not answer in time.
+            RuntimeError: the simulation has stopped.
+        """
+        if self._closed:
+            raise RuntimeError("the simulation has stopped")
+        if not self._running_elsewhere():
+            return fn()
+        if self.should_stop():
+            raise RuntimeError("the simulation is shutting down")
+        job = _Job(fn, in_motion_ok)
+        self._jobs.put(job)
+        with self._cond:
+            self._cond.notify_all()
+        if not job.done.wait(self.call_timeout if timeout is None else timeout):
+            raise TimeoutError("the simulation thread did not answer in time")
+        if job.error is not None:
+            raise job.error
+        return job.result
+
+    def post(self, fn, in_motion_ok: bool = False) -> None:
+        """Queue ``fn()`` for the simulation thread without waiting (errors go to ``log``)."""
+        if not self._running_elsewhere():
+            try:
+                fn()
+            except Exception as err:
+                self.log(f"sim runner: {err}")
+            return
+        self._jobs.put(_Job(fn, in_motion_ok, waited=False))
+        with self._cond:
+            self._cond.notify_all()
+
+    def _interrupted(self, fn):
+        """``fn`` on the simulation thread after ending a running blocking motion."""
+        self._interrupt.set()
+        try:
+            return self.call(lambda: (self._interrupt.clear(), fn())[1])
+        finally:
+            self._interrupt.clear()
+
+    # ----------------------------------------------------------- the robot
+    def command_velocity(self, qd) -> None:
+        """Have the driver follow joint velocities ``qd`` (rad/s, 6) from now on.
+
+        Raises:
+            ValueError: a bad command (checked here, at once); the arm is told to hold still.
+        """
+        try:
+            arr = self.driver.check_velocity(qd)
+        except ValueError:
+            self.post(self.driver.hold, in_motion_ok=False)
+            raise
+
+        def apply():
+            if self._in_motion:
+                self.log("sim runner: velocity command ignored: a scripted motion is running")
+                return
+            self.driver.command_velocity(arr)
+        self.post(apply, in_motion_ok=True)
+
+    def hold(self) -> None:
+        """Stop following a velocity command: the arm holds still (waits for the thread)."""
+        self.call(self.driver.hold)
+
+    def gripper_goal(self, position: float, max_effort: float = 0.0) -> int:
+        """Start a gripper goal (see :meth:`SimDriver.gripper_goal`); returns its id."""
+        return self.call(lambda: self.driver.gripper_goal(position, max_effort), in_motion_ok=True)
+
+    def gripper_state(self):
+        """The driver's :class:`~fastorient.sim.driver.GripperState` now."""
+        return self.call(self.driver.gripper_state, in_motion_ok=True)
+
+    def gripper_cancel(self, goal_id: Optional[int] = None) -> None:
+        """Cancel the running gripper goal (only if it is ``goal_id``, when given)."""
+        def cancel():
+            if goal_id is None or self.driver.gripper_state().goal_id == goal_id:
+                self.driver.gripper_cancel()
+        self.call(cancel, in_motion_ok=True)
+
+    # ------------------------------------------------------------ the scene
+    def reset_scene(self, object: str = "", background: str = "", approach: str = "",
+                    yaw: Optional[float] = None, seed: int = 0):
+        """Build a new scene (ends a running motion first); empty names take the defaults.
+
+        Returns the SceneSpec. Raises ValueError for a bad name, yaw or seed (nothing changes).
+        """
+        if yaw is not None and not math.isfinite(yaw):
+            raise ValueError(f"yaw must be a finite angle in rad (or None: drawn from the seed), got {yaw}")
+        args = (object or "banana", background or "beige", approach or "top",
+                None if yaw is None else float(yaw), int(seed))
+        return self._interrupted(lambda: self._reset(*args))
+
+    def _reset(self, obj, background, approach, yaw, seed):
+        from fastorient.sim.scene import place
+        place(obj, background, approach, yaw, seed)  # checked first: a bad scene changes nothing
+        quiet, self._quiet = self._quiet, True
+        try:
+            spec = self.world.reset(obj, background, approach, yaw=yaw, seed=seed)
+        finally:
+            self._quiet = quiet
+        self.driver.reset()
+        self._next_cam = self._next_state = 0.0
+        return spec
+
+    def scene_text(self) -> str:
+        s = self.world.scene
+        return (f"scene {s.object} on {s.background}, {s.approach} approach, yaw "
+                f"{math.degrees(s.yaw):.1f} deg, seed {s.seed}")
+
+    def ground_truth(self, with_mask: bool = False) -> dict:
+        """What the simulator knows now: ``{"truth": GroundTruth, "scene": SceneSpec,
+        "insert_limit": m, "sim_time": s}``."""
+        def job():
+            from fastorient.control.gripper_geometry import insert_limit
+            from fastorient.sim.scene import TABLE
+            w = self.world
+            gt = w.ground_truth(with_mask=with_mask)
+            pose = w.camera_pose()
+            opening = float(w.robot.finger_q().mean())
+            return {"truth": gt, "scene": w.scene, "sim_time": w.sim_time,
+                    "insert_limit": insert_limit(pose.position, pose.rotation, TABLE.top_z, opening)}
+        return self.call(job, in_motion_ok=True)
+
+    def hide_object(self) -> None:
+        """Take the target off the table until the next reset."""
+        self.call(self.world.hide_object, in_motion_ok=True)
+
+    def stop(self) -> None:
+        """End a running motion; the arm holds still and a running gripper goal is canceled."""
+        def job():
+            self.driver.hold()
+            self.driver.gripper_cancel()
+        self._interrupted(job)
+
+    def reach(self, fraction: float) -> tuple[bool, str]:
+        """The evaluation's scripted approach: the camera along the approach line to ``fraction``.
+
+        Blocks until done, failed or stopped. Returns (ok, message).
+
+        Raises:
+            ValueError: ``fraction`` not a finite number in [0, 1].
+        """
+        fraction = float(fraction)
+        if not (math.isfinite(fraction) and 0.0 <= fraction <= 1.0):
+            raise ValueError(f"REACH fraction must be in [0, 1], got {fraction!r}")
+
+        def job():
+            self.driver.hold()
+            self._in_motion = True
+            try:
+                ok = self.world.move_along_approach(fraction)
+            except Stopped:
+                self.driver.hold()
+                return False, "stopped"
+            finally:
+                self._in_motion = False
+            if ok:
+                return True, f"REACH {fraction:g} done"
+            return False, f"REACH {fraction:g} could not be done (out of reach or joint limits)"
+        return self.call(job)
+
+    def step(self, n: int, timeout: Optional[float] = None) -> bool:
+        """Lock-step: grant ``n`` physics steps and wait until they are done (True) or timeout.
+
+        Raises:
+            ValueError: not in lock-step, or ``n`` outside 1 .. MAX_GRANT.
+        """
+        if not self.lockstep:
+            raise ValueError("not in lock-step mode (~lockstep false)")
+        n = int(n)
+        if not 1 <= n <= MAX_GRANT:
+            raise ValueError(f"steps must be in 1..{MAX_GRANT}, got {n}")
+        if not self._running_elsewhere():  # no simulation thread: do them here
+            with self._cond:
+                self._budget += n
+            self.world.step(n)
+            return True
+        deadline = time.monotonic() + (self.call_timeout if timeout is None else timeout)
+        with self._cond:
+            self._budget += n
+            self._cond.notify_all()
+            while self._budget > 0 and time.monotonic() < deadline and not self.should_stop():
+                self._cond.wait(0.05)
+            return self._budget <= 0
+
+
+__all__ = ["SimRunner", "Stopped", "MAX_GRANT"]
