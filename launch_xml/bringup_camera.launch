@@ -7,11 +7,11 @@
 <launch>
   <arg name="ns" default="wrist" doc="namespace of everything this file starts"/>
   <arg name="device" default="/dev/video0" doc="V4L2 device (or any camera_node source)"/>
-  <arg name="calibration_file" default="$(find fastorient)/config/ps3eye_640x480.yaml"/>
+  <arg name="calibration_file" default="$(find fastorient)/config/ps3eye_640x480.yaml" doc="ROS camera-calibration YAML (default: nominal PS3 Eye at 640x480)"/>
   <arg name="rate" default="0" doc="[Hz]; 0 = the camera's own pace"/>
   <arg name="fps" default="60" doc="frame rate asked from the camera"/>
   <arg name="mode" default="improved" doc="FastOrient mode: improved or paper"/>
-  <arg name="config" default="$(find fastorient)/config/fastorient.yaml"/>
+  <arg name="config" default="$(find fastorient)/config/fastorient.yaml" doc="fastorient_node parameters (YAML)"/>
   <arg name="debug_view" default="false" doc="show debug_image with image_view"/>
 
   <group ns="$(arg ns)">

@@ -8,11 +8,11 @@
        doc="ROS camera-calibration YAML (default: nominal PS3 Eye at 640x480)"/>
   <arg name="rate" default="0" doc="publish rate [Hz]; 0 = native (device pace, video fps, 30 for images)"/>
   <arg name="loop" default="true" doc="restart files and folders at their end"/>
-  <arg name="frame_id" default="camera_optical_frame"/>
+  <arg name="frame_id" default="camera_optical_frame" doc="frame_id of the images (the camera's optical frame)"/>
   <arg name="encoding" default="rgb8" doc="rgb8 or bgr8"/>
   <arg name="width" default="640" doc="mode asked from a device"/>
-  <arg name="height" default="480"/>
-  <arg name="fps" default="60"/>
+  <arg name="height" default="480" doc="mode asked from a device"/>
+  <arg name="fps" default="60" doc="frame rate asked from a device"/>
 
   <group ns="$(arg camera)">
     <node pkg="fastorient" type="camera_node" name="camera_node" output="screen" required="false">

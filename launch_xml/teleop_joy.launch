@@ -13,8 +13,8 @@
   <arg name="config" default="$(find fastorient)/config/teleop_joy.yaml" doc="teleop_node's parameters"/>
   <arg name="enable_button" default="4" doc="deadman button index"/>
   <arg name="enable_turbo_button" default="5" doc="turbo deadman index, -1 = none"/>
-  <arg name="grasp_button" default="0"/>
-  <arg name="cancel_button" default="1"/>
+  <arg name="grasp_button" default="0" doc="button index that sends a grasp goal"/>
+  <arg name="cancel_button" default="1" doc="button index that cancels the grasp"/>
   <arg name="scale_x" default="-0.05" doc="[m/s] camera x (right) at full deflection"/>
   <arg name="scale_y" default="-0.05" doc="[m/s] camera y (down)"/>
   <arg name="scale_z" default="0.05" doc="[m/s] camera z (forward)"/>

@@ -56,6 +56,7 @@ NODE_PARAMS = {
     "rate": Param(50.0, float, positive, "[Hz] supervisor ticks (the arm bridge's watchdog is 0.1 s)"),
     "timeout": Param(60.0, float, positive, "[s] whole-goal limit when the goal says 0"),
     "info_timeout": Param(5.0, float, positive, "[s] wait for camera_info, joint_states, tf, the gripper"),
+    "tf_timeout": Param(0.25, float, positive, "[s] an older camera pose is no pose: nothing moves on it"),
     "camera_frame": Param("wrist_camera_optical_frame", str, doc="the wrist camera's optical frame"),
     "world_frame": Param("world", str, doc="the frame of ~surface_z (tf parent of the arm)"),
     "surface_z": Param(None, float, finite, "[m] the table top's height in ~world_frame (required)"),
@@ -246,12 +247,18 @@ class GraspSupervisorNode:
             self._publish_twist(act.twist)
 
     def _camera_pose(self):
-        """The camera's newest world pose from tf: (position (3,), rotation 3x3) or (None, None)."""
+        """The camera's newest world pose from tf, (position (3,), rotation 3x3), or (None, None) when
+        there is none or it is older than ``~tf_timeout``."""
         try:
-            t = self.tf_buffer.lookup_transform(self.node_cfg["world_frame"], self.node_cfg["camera_frame"],
-                                                rospy.Time(0)).transform
+            ts = self.tf_buffer.lookup_transform(self.node_cfg["world_frame"], self.node_cfg["camera_frame"],
+                                                 rospy.Time(0))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             return None, None
+        age = (rospy.Time.now() - ts.header.stamp).to_sec()
+        if age > self.node_cfg["tf_timeout"]:  # a late driver or robot_state_publisher: hold still
+            rospy.logwarn_throttle(2.0, f"grasp_supervisor: camera pose from tf is {age:.2f} s old: holding still")
+            return None, None
+        t = ts.transform
         q = (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w)
         return (np.array([t.translation.x, t.translation.y, t.translation.z]), quaternion_to_rot(q))
 

@@ -1,31 +1,30 @@
 """servo_node: the ViSP image-moment servo on FastOrient's target, as a ROS node.
 
 For each wrist frame while enabled: FastOrient.detect (the library, same Params as
-fastorient_node) gives the target's mask, :class:`fastorient.control.servo.VispMomentServo`
-(ViSP's vpServo with the gravity-centre, area and alpha moment features; the intrinsics from
-CameraInfo) gives the camera twist, published on ``camera_twist``. The wrist angle is held (no
-rotation about the optical axis is servoed): the grasp supervisor has already turned it.
+fastorient_node) gives the target's mask, and :class:`fastorient.control.servo_stage.ServoStage`
+-- the SERVO stage of the grasp supervisor, the same code and defaults -- gives the camera twist,
+published on ``camera_twist`` (for arm_bridge_node). The wrist is held (nothing turns about the
+optical axis).
 
-The goal area is set on the first frame with a target after enabling: the area the target will
-have at ``~target_depth`` when it is ``~depth`` away now (area ~ 1/Z^2, the library's
-``desired_area_for_depth``); farther when its long axis would then no longer fit ``~fit`` of the
-image (the grasp supervisor's pre-grasp rule).
+The goal is set on the first frame with a target after enabling, from ``~depth`` (the
+camera-to-target distance when enabled): the target centred and as close as its long axis still
+fits ``~fit`` of the image, between ``~min_depth`` and ``~max_depth``.
 
 It publishes a zero twist and disables itself when:
-  - the target is not found in ``~lost_frames`` consecutive frames (status "lost"),
-  - no fresh frame arrived for ``~stale_after`` s (status "stale"; a frame whose stamp is older
-    than that on arrival is dropped),
-  - the servo has converged (status "converged"),
-  - ``~timeout`` s passed since it was enabled (status "timeout").
+  - the servo has converged (status "converged"), or after ``~max_steps`` steps with the error
+    below ``~accept_error`` ("good enough") or not ("not converged");
+  - the target is not found in ``~lost_frames`` consecutive frames ("lost");
+  - no fresh frame arrived for ``~stale_after`` s ("stale"; a frame whose stamp is older than
+    that on arrival is dropped);
+  - ``~timeout`` s passed since it was enabled ("timeout").
 
 Topics: subscribes ``wrist_camera/image_raw``, ``wrist_camera/camera_info``; publishes
 ``camera_twist`` (geometry_msgs/TwistStamped, ~camera_frame) and ``~state``
 (fastorient/ServoState, one per handled frame and on every change). Service ``~enable``
 (std_srvs/SetBool). The grasp supervisor switches this node off while it runs a grasp (it runs
-the same servo inside the library's state machine, so that ROS and the lock-step evaluation make
-the same decisions); this node is the servo for anyone else (teleoperation, tests).
+the same stage inside its state machine); this node is the servo for anyone else.
 """
-import math
+import dataclasses
 import threading
 
 import numpy as np
@@ -35,29 +34,24 @@ from sensor_msgs.msg import CameraInfo, Image
 from std_srvs.srv import SetBool, SetBoolResponse
 
 from fastorient import FastOrient
-from fastorient.control.servo import VispMomentServo, desired_area_for_depth
 from fastorient.control.intrinsics import Intrinsics
+from fastorient.control.servo_stage import ServoConfig, ServoStage
 from fastorient.msg import ServoState
 from fastorient.ros.image_conversion import ImageRejected, image_to_rgb
+from fastorient.ros.node_params import Param, positive, read_params
 from fastorient.ros.param_conversion import field_names, params_from
 
-#: Private parameters and defaults (the grasp supervisor's servo values).
+_SERVO = ServoConfig()
+#: Private parameters: every ServoConfig field (its default), then the node's own.
 PARAMS = {
-    "enabled": False,
-    "gain": 1.0,                  # ViSP's lambda [1/s]
-    "max_linear": 0.08,           # [m/s]
-    "max_angular": 0.5,           # [rad/s]
-    "position_tolerance": 0.003,  # [m] feature error that counts as converged
-    "settle_steps": 2,            # consecutive steps within tolerance
-    "lost_frames": 5,
-    "stale_after": 0.5,           # [s]
-    "timeout": 12.0,              # [s] from enabling
-    "depth": 0.20,                # [m] camera-to-object distance when enabled (the approach's end)
-    "target_depth": 0.12,         # [m] where the servo should bring the camera ...
-    "fit": 0.8,                   # ... unless the long axis would then span more than this
-                                  # fraction of the image's smaller side (moments stay whole)
-    "camera_frame": "wrist_camera_optical_frame",
-    "buff_size": 2 ** 24,
+    **{f.name: Param(getattr(_SERVO, f.name), type(getattr(_SERVO, f.name)), doc="see ServoConfig")
+       for f in dataclasses.fields(ServoConfig)},
+    "enabled": Param(False, bool, doc="servo from the start"),
+    "stale_after": Param(0.5, float, positive, "[s] no fresh frame for this long stops the servo"),
+    "timeout": Param(12.0, float, positive, "[s] from enabling"),
+    "depth": Param(0.20, float, positive, "[m] camera-to-target distance when enabled"),
+    "camera_frame": Param("wrist_camera_optical_frame", str, doc="frame_id of the published twists"),
+    "buff_size": Param(2 ** 24, int, positive, "[bytes] image subscriber buffer"),
 }
 
 
@@ -69,28 +63,18 @@ class ServoNode:
     """
 
     def __init__(self):
-        cfg = {k: rospy.get_param("~" + k, v) for k, v in PARAMS.items()}
-        for key in ("gain", "max_linear", "max_angular", "position_tolerance", "stale_after",
-                    "timeout", "depth", "target_depth", "fit"):
-            cfg[key] = float(cfg[key])
-            if not (math.isfinite(cfg[key]) and cfg[key] > 0):
-                raise ValueError(f"~{key} must be a positive number, got {cfg[key]}")
-        for key in ("settle_steps", "lost_frames"):
-            cfg[key] = int(cfg[key])
-            if cfg[key] < 1:
-                raise ValueError(f"~{key} must be >= 1, got {cfg[key]}")
+        cfg = read_params(PARAMS, rospy.get_param, "servo_node", rospy.loginfo)
         self.cfg = cfg
+        self.servo_config = ServoConfig(**{f.name: cfg[f.name] for f in dataclasses.fields(ServoConfig)})
         lib_values = {k: rospy.get_param("~" + k) for k in field_names() if rospy.has_param("~" + k)}
         self.detector = FastOrient(params_from(lib_values))
-        rospy.loginfo("servo_node: %s", ", ".join(f"{k}={cfg[k]!r}" for k in PARAMS))
 
         self._lock = threading.Lock()
         self._intrinsics = None
-        self._servo = None
+        self._stage = None
         self._enabled = False
         self._t_enabled = None
         self._last_fresh = None
-        self._lost = 0
         self.twist_pub = rospy.Publisher("camera_twist", TwistStamped, queue_size=1)
         self.state_pub = rospy.Publisher("~state", ServoState, queue_size=5)
         rospy.Subscriber("wrist_camera/camera_info", CameraInfo, self._on_info, queue_size=1)
@@ -110,8 +94,7 @@ class ServoNode:
         with self._lock:
             was = self._enabled
             self._enabled = on
-            self._servo = None
-            self._lost = 0
+            self._stage = None
             self._t_enabled = rospy.get_time() if on else None
             self._last_fresh = rospy.get_time() if on else None
         if was or not on:
@@ -162,48 +145,28 @@ class ServoNode:
             return
         self._last_fresh = now
         det = self.detector.detect(rgb)
-        if not det.found:
-            self._lost += 1
-            self._send_zero()
-            if self._lost >= self.cfg["lost_frames"]:
-                self._stop("lost", f"target lost for {self._lost} frames", msg.header)
-            else:
-                self._publish_state(msg.header, status="servoing", found=False,
-                                    message=f"target not seen ({self._lost}/{self.cfg['lost_frames']})")
-            return
-        self._lost = 0
         try:
-            if self._servo is None:
-                depth = self._goal_depth(det)
-                area = desired_area_for_depth(float(det.area), self.cfg["depth"], depth)
-                self._servo = VispMomentServo(
-                    self._intrinsics, area, depth, gain=self.cfg["gain"],
-                    max_linear=self.cfg["max_linear"], max_angular=self.cfg["max_angular"],
-                    position_tolerance=self.cfg["position_tolerance"],
-                    settle_steps=self.cfg["settle_steps"])
-            cmd = self._servo.step(det.mask)
-        except (ValueError, RuntimeError) as err:  # ViSP could not use it: no motion
+            if self._stage is None:
+                self._stage = ServoStage(self.servo_config, self._intrinsics, self.cfg["depth"])
+            step = self._stage.step(det)
+        except (ValueError, RuntimeError) as err:  # no motion from what the servo cannot use
             self._send_zero()
-            self._publish_state(msg.header, status="error", found=True, message=str(err))
+            self._publish_state(msg.header, status="error", found=det.found, message=str(err))
             return
-        if cmd.converged:
-            self._send_zero()
-            self._publish_state(msg.header, status="converged", found=True, converged=True, cmd=cmd)
-            self._stop("converged", f"converged after {cmd.steps} steps", msg.header)
+        if step.status == "servoing":
+            self._send(step.twist)
+            self._publish_state(msg.header, status="servoing", found=True, cmd=step.command, twist=step.twist)
             return
-        twist = np.asarray(cmd.twist, dtype=float)
-        if not np.all(np.isfinite(twist)):
-            twist = np.zeros(6)
-        self._send(twist)
-        self._publish_state(msg.header, status="servoing", found=True, cmd=cmd, twist=twist)
-
-    def _goal_depth(self, det):
-        """~target_depth, or farther if the target's long axis would not fit ~fit of the image."""
-        intr = self._intrinsics
-        major = float(det.major_axis) if math.isfinite(det.major_axis) else 0.0
-        fit_px = self.cfg["fit"] * min(intr.width, intr.height)
-        depth_fit = self.cfg["depth"] * major / fit_px
-        return min(self.cfg["depth"], max(self.cfg["target_depth"], depth_fit))
+        self._send_zero()
+        if not step.done:  # not seen this frame, or a mask ViSP could not use: hold still
+            self._publish_state(msg.header, status="servoing" if step.status == "not seen" else step.status,
+                                found=det.found, message=step.message)
+            return
+        status = "converged" if step.ok else step.status
+        if step.command is not None:  # the last step's figures, then the stop (enabled false)
+            self._publish_state(msg.header, status=status, found=det.found, converged=step.ok,
+                                cmd=step.command, message=step.message)
+        self._stop(status, step.message, msg.header)
 
     # ------------------------------------------------------------- outputs
     def _send(self, twist):

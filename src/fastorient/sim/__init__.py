@@ -1,6 +1,5 @@
-"""fastorient.sim: the PyBullet UR10 simulation of the paper's V-REP set-up (see world.py)."""
-from fastorient.sim.native_output import native_stdout_to_stderr
+"""fastorient.sim: the PyBullet UR10 simulation of the paper's V-REP set-up (see world.py).
 
-# PyBullet prints its build time to fd 1 when first imported.
-with native_stdout_to_stderr():
-    import pybullet  # noqa: F401
+Importing the package does not import PyBullet (:mod:`fastorient.sim.bullet` does, for the
+modules that need it), so :mod:`fastorient.sim.urdf_model` -- the robot's numbers -- is light.
+"""

@@ -22,8 +22,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-import pybullet as p
-from pybullet_utils.bullet_client import BulletClient
+from fastorient.sim.bullet import BulletClient, pybullet as p
 
 from fastorient.sim.names import require_name
 

@@ -17,8 +17,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pybullet as p
-from pybullet_utils.bullet_client import BulletClient
+from fastorient.sim.bullet import BulletClient, pybullet as p
 
 from fastorient.sim.native_output import native_stdout_to_stderr
 

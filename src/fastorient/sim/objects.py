@@ -23,8 +23,7 @@ import os
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as p
-from pybullet_utils.bullet_client import BulletClient
+from fastorient.sim.bullet import BulletClient, pybullet as p
 
 from fastorient.sim.backgrounds import cache_dir
 from fastorient.sim.names import require_name

@@ -24,8 +24,7 @@ import os
 from pathlib import Path
 
 import numpy as np
-import pybullet as p
-from pybullet_utils.bullet_client import BulletClient
+from fastorient.sim.bullet import BulletClient, pybullet as p
 
 from fastorient.sim import urdf_model
 from fastorient.sim.backgrounds import cache_dir

@@ -47,6 +47,8 @@ import threading
 import time
 from typing import Callable, Optional
 
+import numpy as np
+
 from fastorient.sim.driver import SimDriver
 from fastorient.sim.physics import PHYSICS_RATE, TIME_STEP
 
@@ -356,7 +358,8 @@ class SimRunner:
 
         def apply():
             if self._in_motion:
-                self.log("sim runner: velocity command ignored: a scripted motion is running")
+                if np.any(arr):  # the bridge's idle zeros are no news
+                    self.log("sim runner: velocity command ignored: a scripted motion is running")
                 return
             self.driver.command_velocity(arr)
         self.post(apply, in_motion_ok=True)

@@ -55,8 +55,7 @@ import pkgutil
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
-from pybullet_utils.bullet_client import BulletClient
+from fastorient.sim.bullet import BulletClient, pybullet as p
 
 from fastorient.sim import urdf_model
 from fastorient.sim.approaches import Approach, make_approach

@@ -93,7 +93,7 @@ class SupervisorConfig:
     servo_max_depth: float = _SERVO.max_depth
     servo_fit: float = _SERVO.fit
     servo_switch_ratio: float = _SERVO.switch_ratio
-    servo_twist_hold: float = 0.25
+    servo_twist_hold: float = 0.12
     stale_after: float = 0.5
     stale_timeout: float = 2.0
     timeouts: dict = field(default_factory=lambda: {
