@@ -178,7 +178,6 @@ class ServoStage:
             if self._lost >= c.lost_frames:
                 return self._hold("lost", f"target lost for {self._lost} frames")
             return self._hold("not seen", f"target not seen ({self._lost}/{c.lost_frames})")
-        self._lost = 0
         if self.servo is None:
             self.servo = self.servo_factory(self.intrinsics, *goal_for(det, self.intrinsics, self.depth_now, c))
         elif self._switched(det) and self.last is not None and self.last.depth_estimate > 0 \
@@ -193,6 +192,7 @@ class ServoStage:
             if self._lost >= c.lost_frames:
                 return self._hold("lost", f"target lost: {exc}")
             return self._hold("error", f"servo: {exc}")
+        self._lost = 0   # seen and used: a frame ViSP could not use does not reset the count
         self.last = cmd
         if cmd.converged and cmd.steps >= c.min_steps:
             self.converged = True
