@@ -42,3 +42,21 @@ def test_a_float_parameter_is_finite_and_positive_or_refused(x):
         assert not (math.isfinite(x) and x > 0)
     else:
         assert math.isfinite(v) and v > 0 and v == x
+
+
+def test_teleop_configs_come_from_node_params():
+    pytest.importorskip("rospy")
+    from fastorient.ros import teleop_node
+    from fastorient.teleop.gaze import GazeConfig
+    from fastorient.teleop.joystick import JoystickConfig
+
+    names = {f: f for f in teleop_node.JoystickConfig.__dataclass_fields__}
+    assert teleop_node._config_from(JoystickConfig, names, lambda n, d: d) == JoystickConfig()
+    given = {"~scale_linear": {"x": 1, "y": -0.2, "z": 0.3}, "~enable_button": 7}
+    cfg = teleop_node._config_from(JoystickConfig, names, lambda n, d: given.get(n, d))
+    assert cfg.scale_linear == {"x": 1.0, "y": -0.2, "z": 0.3} and cfg.enable_button == 7
+    with pytest.raises(ValueError, match="~enable_button"):
+        teleop_node._config_from(JoystickConfig, names, lambda n, d: 2.5 if n == "~enable_button" else d)
+    with pytest.raises(ValueError, match="~gaze_dwell_time"):
+        teleop_node._config_from(GazeConfig, teleop_node.GAZE_PARAMS,
+                                 lambda n, d: "long" if n == "~gaze_dwell_time" else d)

@@ -20,8 +20,25 @@ from std_msgs.msg import Header
 
 from fastorient.ros.camera_info import CalibrationError, load_calibration, to_camera_info
 from fastorient.ros.frame_source import DeviceSource, EndOfSource, SourceError, open_source
+from fastorient.ros.node_params import Param, non_negative, one_of, positive, read_params
 
 DEFAULT_CALIBRATION = "package://fastorient/config/ps3eye_640x480.yaml"
+
+
+#: Private parameters (logged by camera_node's own start-up line, with what they resolved to).
+PARAMS = {
+    "source": Param("0", str, doc="V4L2 index or /dev/videoN, a video file, an image folder or a glob"),
+    "rate": Param(0.0, float, non_negative, "[Hz] publish rate; 0 = the source's own pace"),
+    "loop": Param(True, bool, doc="restart files and folders at their end"),
+    "frame_id": Param("camera", str, doc="frame_id of the images"),
+    "encoding": Param("rgb8", str, one_of("rgb8", "bgr8"), "rgb8 or bgr8"),
+    "width": Param(640, int, positive, "mode asked from a device"),
+    "height": Param(480, int, positive, "mode asked from a device"),
+    "fps": Param(60.0, float, positive, "frame rate asked from a device"),
+    "retry_period": Param(1.0, float, positive, "[s] between attempts to reopen a lost device"),
+    "camera_info_url": Param("", str, doc="calibration URL (wins over ~calibration_file)"),
+    "calibration_file": Param(DEFAULT_CALIBRATION, str, doc="ROS camera-calibration YAML"),
+}
 
 
 class CameraNode:
@@ -33,21 +50,12 @@ class CameraNode:
     """
 
     def __init__(self):
-        self.source_spec = str(rospy.get_param("~source", "0"))
-        self.rate = float(rospy.get_param("~rate", 0.0))
-        self.loop = bool(rospy.get_param("~loop", True))
-        self.frame_id = str(rospy.get_param("~frame_id", "camera"))
-        self.encoding = str(rospy.get_param("~encoding", "rgb8"))
-        self.width = int(rospy.get_param("~width", 640))
-        self.height = int(rospy.get_param("~height", 480))
-        self.fps = float(rospy.get_param("~fps", 60.0))
-        self.retry_period = float(rospy.get_param("~retry_period", 1.0))
-        url = str(rospy.get_param("~camera_info_url", ""))
-        self.calibration_file = url or str(rospy.get_param("~calibration_file", DEFAULT_CALIBRATION))
-        if self.encoding not in ("rgb8", "bgr8"):
-            raise ValueError(f"~encoding must be rgb8 or bgr8, got {self.encoding!r}")
-        if self.rate < 0 or self.retry_period <= 0:
-            raise ValueError("~rate must be >= 0 and ~retry_period > 0")
+        cfg = read_params(PARAMS, rospy.get_param)
+        self.source_spec, self.rate, self.loop = cfg["source"], cfg["rate"], cfg["loop"]
+        self.frame_id, self.encoding = cfg["frame_id"], cfg["encoding"]
+        self.width, self.height, self.fps = cfg["width"], cfg["height"], cfg["fps"]
+        self.retry_period = cfg["retry_period"]
+        self.calibration_file = cfg["camera_info_url"] or cfg["calibration_file"]
 
         self.calibration = load_calibration(self.calibration_file)
         self.source = open_source(self.source_spec, loop=self.loop, rate=self.rate or None,

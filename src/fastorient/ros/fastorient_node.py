@@ -31,6 +31,7 @@ from sensor_msgs.msg import Image
 from fastorient import FastOrient
 from fastorient.msg import FrameStatistics, Orientation
 from fastorient.ros import orientation_message
+from fastorient.ros.node_params import Param, convert, positive, read_params
 from fastorient.ros.param_conversion import field_names, params_from, to_ros_value
 from fastorient.ros.image_conversion import DEFAULT_MAX_PIXELS, ImageRejected, image_to_rgb, rgb_to_image
 from fastorient.srv import EstimateOrientation, EstimateOrientationResponse
@@ -38,10 +39,16 @@ from fastorient.vision.overlay import draw_overlay
 
 #: Node parameters that are not fastorient.Params fields (also in cfg/FastOrient.cfg). The
 #: estimate service's default frame count is Params.n_frames (the paper's 15).
+#: The node's own parameters that dynamic_reconfigure may change at run time.
 NODE_PARAMS = {
-    "max_age": 0.5,            # [s] frames older than this on arrival are dropped as stale
-    "max_pixels": DEFAULT_MAX_PIXELS,  # larger images are rejected
-    "estimate_timeout": 5.0,   # [s] the estimate service's timeout when the request says 0
+    "max_age": Param(0.5, float, positive, "[s] frames older than this on arrival are dropped as stale"),
+    "max_pixels": Param(DEFAULT_MAX_PIXELS, int, positive, "larger images are rejected"),
+    "estimate_timeout": Param(5.0, float, positive, "[s] the estimate service's timeout when the request says 0"),
+}
+#: Parameters read once at start-up.
+STARTUP_PARAMS = {
+    "buff_size": Param(2 ** 24, int, positive, "[bytes] image subscriber buffer (rospy's default drops no frames)"),
+    "statistics_period": Param(1.0, float, positive, "[s] ~statistics period"),
 }
 MAX_ESTIMATE_FRAMES = 1000
 
@@ -71,16 +78,14 @@ class FastOrientNode:
     def __init__(self):
         self._lock = threading.Lock()
         self._collectors = []
-        node_values = {k: rospy.get_param("~" + k, v) for k, v in NODE_PARAMS.items()}
+        node_values = {k: rospy.get_param("~" + k, spec.default) for k, spec in NODE_PARAMS.items()}
         self._apply_node_params(node_values)
         lib_values = {k: rospy.get_param("~" + k) for k in field_names() if rospy.has_param("~" + k)}
         self.params = params_from(lib_values)  # ValueError names a bad parameter
         self.fo = FastOrient(self.params)
-        self.buff_size = int(rospy.get_param("~buff_size", 2 ** 24))
-        self.stats_period = float(rospy.get_param("~statistics_period", 1.0))
         rospy.loginfo("fastorient_node: %s", self._describe())
-        rospy.loginfo("fastorient_node: buff_size=%d statistics_period=%.1f s",
-                      self.buff_size, self.stats_period)
+        startup = read_params(STARTUP_PARAMS, rospy.get_param, "fastorient_node", rospy.loginfo)
+        self.buff_size, self.stats_period = startup["buff_size"], startup["statistics_period"]
 
         self.stats = FrameStatistics()
         self._times = collections.deque(maxlen=1000)
@@ -110,17 +115,10 @@ class FastOrientNode:
 
     # ---------------------------------------------------------------- parameters
     def _apply_node_params(self, values):
-        max_age = float(values["max_age"])
-        max_pixels = int(values["max_pixels"])
-        timeout = float(values["estimate_timeout"])
-        if not (max_age > 0 and math.isfinite(max_age)):
-            raise ValueError(f"max_age must be a positive number of seconds, got {max_age}")
-        if max_pixels <= 0:
-            raise ValueError(f"max_pixels must be positive, got {max_pixels}")
-        if not (timeout > 0 and math.isfinite(timeout)):
-            raise ValueError(f"estimate_timeout must be positive, got {timeout}")
-        self.max_age, self.max_pixels = max_age, max_pixels
-        self.estimate_timeout = timeout
+        """Check (ValueError naming the parameter) and apply ~max_age, ~max_pixels, ~estimate_timeout."""
+        checked = {k: convert(k, spec, values[k]) for k, spec in NODE_PARAMS.items()}
+        self.max_age, self.max_pixels = checked["max_age"], checked["max_pixels"]
+        self.estimate_timeout = checked["estimate_timeout"]
 
     def _describe(self):
         node = ", ".join(f"{k}={getattr(self, k)}" for k in NODE_PARAMS)

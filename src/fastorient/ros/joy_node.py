@@ -25,8 +25,24 @@ import time
 import rospy
 from sensor_msgs.msg import Joy
 
+from fastorient.ros.node_params import Param, non_negative, positive, read_params
 from fastorient.teleop.gamepad import GamepadReader
 from fastorient.teleop.joystick import apply_deadzone
+
+
+def _unit_interval(value):
+    if not 0.0 <= value < 1.0:
+        raise ValueError("must be in [0, 1)")
+
+
+#: Private parameters (the joy driver's names).
+PARAMS = {
+    "device": Param("", str, doc="/dev/input/eventN, /dev/input/jsN, a device-name substring; '' = first gamepad"),
+    "deadzone": Param(0.05, float, _unit_interval, "axis values within this of 0 read 0"),
+    "autorepeat_rate": Param(20.0, float, non_negative, "[Hz] republish the last state; 0 = only on change"),
+    "coalesce_interval": Param(0.001, float, non_negative, "[s] events this close together make one Joy"),
+    "retry_period": Param(1.0, float, positive, "[s] between attempts to open a missing device"),
+}
 
 
 class JoyNode:
@@ -41,15 +57,10 @@ class JoyNode:
     """
 
     def __init__(self, reader=None):
-        self.device = str(rospy.get_param("~device", ""))
-        self.deadzone = float(rospy.get_param("~deadzone", 0.05))
-        self.autorepeat_rate = float(rospy.get_param("~autorepeat_rate", 20.0))
-        self.coalesce_interval = float(rospy.get_param("~coalesce_interval", 0.001))
-        self.retry_period = float(rospy.get_param("~retry_period", 1.0))
-        if not 0.0 <= self.deadzone < 1.0:
-            raise ValueError(f"~deadzone must be in [0, 1), got {self.deadzone}")
-        if self.autorepeat_rate < 0 or self.coalesce_interval < 0 or self.retry_period <= 0:
-            raise ValueError("~autorepeat_rate and ~coalesce_interval must be >= 0, ~retry_period > 0")
+        cfg = read_params(PARAMS, rospy.get_param)
+        self.device, self.deadzone = cfg["device"], cfg["deadzone"]
+        self.autorepeat_rate, self.coalesce_interval = cfg["autorepeat_rate"], cfg["coalesce_interval"]
+        self.retry_period = cfg["retry_period"]
         rospy.loginfo("joy_node: device=%r deadzone=%.3f autorepeat_rate=%.1f Hz "
                       "coalesce_interval=%.3f s retry_period=%.1f s", self.device or "(first gamepad)",
                       self.deadzone, self.autorepeat_rate, self.coalesce_interval, self.retry_period)

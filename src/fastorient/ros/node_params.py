@@ -61,6 +61,14 @@ def at_least_one(value) -> None:
         raise ValueError("must be >= 1")
 
 
+def one_of(*choices) -> Callable[[Any], None]:
+    """A check: one of ``choices``."""
+    def check(value):
+        if value not in choices:
+            raise ValueError(f"must be one of {', '.join(map(str, choices))}")
+    return check
+
+
 def numbers(n: int) -> Callable[[Any], None]:
     """A check: a list of ``n`` finite numbers."""
     def check(value):
@@ -127,4 +135,4 @@ def read_params(specs: dict, get_param: Callable[[str, Any], Any], node: str = "
 
 
 __all__ = ["Param", "read_params", "convert", "positive", "non_negative", "finite", "at_least_one",
-           "numbers"]
+           "numbers", "one_of"]

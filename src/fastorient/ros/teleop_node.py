@@ -37,6 +37,7 @@ Parameters (private; see config/teleop_joy.yaml): ``~axis_linear/{x,y,z}``,
 import collections
 import dataclasses
 import threading
+from collections.abc import Mapping
 
 import actionlib
 import rospy
@@ -46,6 +47,7 @@ from sensor_msgs.msg import CameraInfo, Joy
 from std_msgs.msg import String
 
 from fastorient.msg import GraspAction, GraspGoal
+from fastorient.ros.node_params import Param, convert, non_negative, one_of, positive, read_params
 from fastorient.teleop.arbiter import TeleopArbiter
 from fastorient.teleop.gaze import GazeConfig, GazeController
 from fastorient.teleop.joystick import JoystickConfig, JoystickMapper
@@ -53,36 +55,44 @@ from fastorient.teleop.joystick import JoystickConfig, JoystickMapper
 GAZE_PARAMS = {f.name: "gaze_" + f.name for f in dataclasses.fields(GazeConfig)}
 
 
-def _axis_map(name, default, cast):
-    value = rospy.get_param("~" + name, default)
-    if not isinstance(value, dict):
-        raise ValueError(f"~{name} must be a dict like {{x: ..., y: ..., z: ...}}, got {value!r}")
-    return {str(k): cast(v) for k, v in value.items()}
+#: teleop_node's own parameters (the joystick's and the gaze's come from their configs).
+PARAMS = {
+    "publish_rate": Param(20.0, float, positive, "[Hz] camera_twist while moving"),
+    "frame_id": Param("", str, doc="frame_id of camera_twist ('' = the camera frame)"),
+    "grasp_action": Param("grasp", str, doc="the grasp supervisor's action"),
+    "grasp_timeout": Param(0.0, float, non_negative, "[s] the goal's timeout; 0 = the supervisor's"),
+    "use_gaze": Param(False, bool, doc="also steer by gaze (dwell = grasp)"),
+    "gaze_units": Param("normalized", str, one_of("normalized", "pixels"), "normalized or pixels"),
+}
+
+
+def _config_from(cls, names, get):
+    """A ``cls`` dataclass from ``~<names[field]>`` parameters, each checked by node_params."""
+    d = cls()
+    values = {}
+    for f in dataclasses.fields(cls):
+        default = getattr(d, f.name)
+        kind = dict if isinstance(default, Mapping) else type(default)
+        value = convert(names[f.name], Param(dict(default) if kind is dict else default, kind),
+                        get("~" + names[f.name], dict(default) if kind is dict else default))
+        if kind is dict:
+            cast = type(next(iter(default.values())))
+            try:
+                value = {str(k): cast(v) for k, v in value.items()}
+            except (TypeError, ValueError):
+                raise ValueError(f"~{names[f.name]} must map x, y, z to numbers, got {value!r}") from None
+        values[f.name] = value
+    return cls(**values)
 
 
 def joystick_config_from_params():
-    """JoystickConfig from the private parameters (defaults: JoystickConfig's)."""
-    d = JoystickConfig()
-    return JoystickConfig(
-        axis_linear=_axis_map("axis_linear", d.axis_linear, int),
-        scale_linear=_axis_map("scale_linear", d.scale_linear, float),
-        scale_linear_turbo=_axis_map("scale_linear_turbo", d.scale_linear_turbo, float),
-        enable_button=int(rospy.get_param("~enable_button", d.enable_button)),
-        enable_turbo_button=int(rospy.get_param("~enable_turbo_button", d.enable_turbo_button)),
-        require_enable_button=bool(rospy.get_param("~require_enable_button", d.require_enable_button)),
-        grasp_button=int(rospy.get_param("~grasp_button", d.grasp_button)),
-        cancel_button=int(rospy.get_param("~cancel_button", d.cancel_button)),
-        deadzone=float(rospy.get_param("~deadzone", d.deadzone)),
-        timeout=float(rospy.get_param("~timeout", d.timeout)),
-        max_speed=float(rospy.get_param("~max_speed", d.max_speed)),
-    )
+    """JoystickConfig from the private parameters (defaults: JoystickConfig's; teleop_twist_joy's names)."""
+    return _config_from(JoystickConfig, {f.name: f.name for f in dataclasses.fields(JoystickConfig)}, rospy.get_param)
 
 
 def gaze_config_from_params():
     """GazeConfig from the ``~gaze_*`` private parameters."""
-    d = GazeConfig()
-    return GazeConfig(**{field: float(rospy.get_param("~" + param, getattr(d, field)))
-                         for field, param in GAZE_PARAMS.items()})
+    return _config_from(GazeConfig, GAZE_PARAMS, rospy.get_param)
 
 
 class TeleopNode:
@@ -94,18 +104,10 @@ class TeleopNode:
 
     def __init__(self):
         self.joy_config = joystick_config_from_params()
-        self.publish_rate = float(rospy.get_param("~publish_rate", 20.0))
-        self.frame_id = str(rospy.get_param("~frame_id", ""))
-        self.grasp_action = str(rospy.get_param("~grasp_action", "grasp"))
-        self.grasp_timeout = float(rospy.get_param("~grasp_timeout", 0.0))
-        self.use_gaze = bool(rospy.get_param("~use_gaze", False))
-        self.gaze_units = str(rospy.get_param("~gaze_units", "normalized"))
-        if not self.publish_rate > 0:
-            raise ValueError(f"~publish_rate must be > 0 Hz, got {self.publish_rate}")
-        if self.grasp_timeout < 0:
-            raise ValueError(f"~grasp_timeout must be >= 0 s, got {self.grasp_timeout}")
-        if self.gaze_units not in ("normalized", "pixels"):
-            raise ValueError(f"~gaze_units must be normalized or pixels, got {self.gaze_units!r}")
+        cfg = read_params(PARAMS, rospy.get_param)
+        self.publish_rate, self.frame_id = cfg["publish_rate"], cfg["frame_id"]
+        self.grasp_action, self.grasp_timeout = cfg["grasp_action"], cfg["grasp_timeout"]
+        self.use_gaze, self.gaze_units = cfg["use_gaze"], cfg["gaze_units"]
         self.gaze_config = gaze_config_from_params() if self.use_gaze else None
 
         self._lock = threading.RLock()
