@@ -14,6 +14,7 @@
        grasp_supervisor       the `grasp` action through joint_states, tf, the bridge and the gripper
        teleop (optional)      joystick: drive the camera, press grasp -->
 <launch>
+  <arg name="camera" default="true" doc="start camera_node; false when wrist_camera/image_raw comes from elsewhere"/>
   <arg name="device" default="/dev/video0" doc="the wrist webcam (V4L2 device, or any camera_node source)"/>
   <arg name="calibration_file" default="$(find fastorient)/config/ps3eye_640x480.yaml"
        doc="the webcam's ROS camera-calibration YAML (calibrate yours with camera_calibration)"/>
@@ -39,7 +40,7 @@
     </node>
   </group>
 
-  <include file="$(find fastorient)/launch_xml/camera.launch">
+  <include if="$(arg camera)" file="$(find fastorient)/launch_xml/camera.launch">
     <arg name="camera" value="wrist_camera"/>
     <arg name="source" value="$(arg device)"/>
     <arg name="calibration_file" value="$(arg calibration_file)"/>
