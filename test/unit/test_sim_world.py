@@ -118,19 +118,10 @@ def test_wrist_rotation_turns_the_image(world):
     assert abs(wrap_axial(world.ground_truth().gripper_angle)) < math.radians(1)
 
 
-def test_approach_and_camera_twist(world):
+def test_scripted_approach(world):
     world.reset("banana", "beige", "top", seed=0)
     assert world.move_along_approach(1.0)
     assert world.ground_truth().distance == pytest.approx(0.20, abs=0.01)
-    pose = world.camera_pose()
-    world.apply_camera_twist([0.0, 0.0, 0.05, 0.0, 0.0, 0.0], 0.5)
-    moved = world.camera_pose().position - pose.position
-    np.testing.assert_allclose(moved, pose.rotation[:, 2] * 0.025, atol=0.004)
-    q6 = world.wrist_angle()
-    world.apply_camera_twist([0, 0, 0, 0, 0, 0.4], 0.5)
-    assert world.wrist_angle() - q6 == pytest.approx(0.2, abs=0.03)
-    with pytest.raises(ValueError):
-        world.apply_camera_twist([0, 0, float("nan"), 0, 0, 0], 0.1)
 
 
 def test_object_pose_and_hide_object(world):

@@ -23,9 +23,9 @@ the runner; everything about time and threads is here, where it is tested withou
 - **Hooks** (set by the owner; run on the simulation thread): ``on_step()`` after every physics
   step (e.g. /clock), ``on_state()`` at ``state_rate`` (joint states, tf), ``on_camera()`` at
   ``camera_rate`` while ``camera_wanted()`` (someone listens); all in simulated time.
-- **Evaluation only:** :meth:`reset_scene`, :meth:`ground_truth`, :meth:`hide_object`,
-  :meth:`reach` (the evaluation's scripted approach), :meth:`stop`. A stop or a reset ends a
-  running blocking motion first.
+- **Evaluation only** (:mod:`fastorient.sim.scene_services`): :meth:`reset_scene`,
+  :meth:`ground_truth`, :meth:`hide_object`, :meth:`reach` (the evaluation's scripted approach),
+  :meth:`stop`. A stop or a reset ends a running blocking motion first.
 
 API::
 
@@ -50,15 +50,12 @@ from typing import Callable, Optional
 import numpy as np
 
 from fastorient.sim.driver import SimDriver
+from fastorient.sim.scene_services import SceneServices, Stopped
 from fastorient.sim.physics import PHYSICS_RATE, TIME_STEP
 
 LOG = logging.getLogger(__name__)
 #: The most physics steps one :meth:`SimRunner.step` call grants (100 simulated seconds).
 MAX_GRANT = int(100 * PHYSICS_RATE)
-
-
-class Stopped(Exception):
-    """Raised inside a blocking motion's physics steps when a stop or a reset interrupts it."""
 
 
 class _Job:
@@ -84,7 +81,7 @@ def _make_world(runner, **kwargs):
     return _RunnerWorld(**kwargs)
 
 
-class SimRunner:
+class SimRunner(SceneServices):
     """The simulation thread's state: world, driver, job queue, pacing, lock-step budget.
 
     Args:
@@ -382,88 +379,6 @@ class SimRunner:
             if goal_id is None or self.driver.gripper_state().goal_id == goal_id:
                 self.driver.gripper_cancel()
         self.call(cancel, in_motion_ok=True)
-
-    # ------------------------------------------------------------ the scene
-    def reset_scene(self, object: str = "", background: str = "", approach: str = "",
-                    yaw: Optional[float] = None, seed: int = 0):
-        """Build a new scene (ends a running motion first); empty names take the defaults.
-
-        Returns the SceneSpec. Raises ValueError for a bad name, yaw or seed (nothing changes).
-        """
-        if yaw is not None and not math.isfinite(yaw):
-            raise ValueError(f"yaw must be a finite angle in rad (or None: drawn from the seed), got {yaw}")
-        args = (object or "banana", background or "beige", approach or "top",
-                None if yaw is None else float(yaw), int(seed))
-        return self._interrupted(lambda: self._reset(*args))
-
-    def _reset(self, obj, background, approach, yaw, seed):
-        from fastorient.sim.scene import place
-        place(obj, background, approach, yaw, seed)  # checked first: a bad scene changes nothing
-        quiet, self._quiet = self._quiet, True
-        try:
-            spec = self.world.reset(obj, background, approach, yaw=yaw, seed=seed)
-        finally:
-            self._quiet = quiet
-        self.driver.reset()
-        self._next_cam = self._next_state = 0.0
-        return spec
-
-    def scene_text(self) -> str:
-        s = self.world.scene
-        return (f"scene {s.object} on {s.background}, {s.approach} approach, yaw "
-                f"{math.degrees(s.yaw):.1f} deg, seed {s.seed}")
-
-    def ground_truth(self, with_mask: bool = False) -> dict:
-        """What the simulator knows now: ``{"truth": GroundTruth, "scene": SceneSpec,
-        "insert_limit": m, "sim_time": s}``."""
-        def job():
-            from fastorient.control.gripper_geometry import insert_limit
-            from fastorient.sim.scene import TABLE
-            w = self.world
-            gt = w.ground_truth(with_mask=with_mask)
-            pose = w.camera_pose()
-            opening = float(w.robot.finger_q().mean())
-            return {"truth": gt, "scene": w.scene, "sim_time": w.sim_time,
-                    "insert_limit": insert_limit(pose.position, pose.rotation, TABLE.top_z, opening)}
-        return self.call(job, in_motion_ok=True)
-
-    def hide_object(self) -> None:
-        """Take the target off the table until the next reset."""
-        self.call(self.world.hide_object, in_motion_ok=True)
-
-    def stop(self) -> None:
-        """End a running motion; the arm holds still and a running gripper goal is canceled."""
-        def job():
-            self.driver.hold()
-            self.driver.gripper_cancel()
-        self._interrupted(job)
-
-    def reach(self, fraction: float) -> tuple[bool, str]:
-        """The evaluation's scripted approach: the camera along the approach line to ``fraction``.
-
-        Blocks until done, failed or stopped. Returns (ok, message).
-
-        Raises:
-            ValueError: ``fraction`` not a finite number in [0, 1].
-        """
-        fraction = float(fraction)
-        if not (math.isfinite(fraction) and 0.0 <= fraction <= 1.0):
-            raise ValueError(f"REACH fraction must be in [0, 1], got {fraction!r}")
-
-        def job():
-            self.driver.hold()
-            self._in_motion = True
-            try:
-                ok = self.world.move_along_approach(fraction)
-            except Stopped:
-                self.driver.hold()
-                return False, "stopped"
-            finally:
-                self._in_motion = False
-            if ok:
-                return True, f"REACH {fraction:g} done"
-            return False, f"REACH {fraction:g} could not be done (out of reach or joint limits)"
-        return self.call(job)
 
     def step(self, n: int, timeout: Optional[float] = None) -> bool:
         """Lock-step: grant ``n`` physics steps and wait until they are done (True) or timeout.

@@ -12,7 +12,9 @@ every method that moves something steps the simulation itself until the motion i
 (lock-step), unless called with ``wait=False``, in
 which case it only sets the motor targets and the caller steps.
 
-API (the grasp supervisor, the sim node and the evaluation are written against it)::
+API (the sim node's runner and driver, the evaluation and the tests are written against it; the
+grasp moves the arm only through :mod:`fastorient.sim.driver`, the scripted moves are in
+:mod:`fastorient.sim.scripted_motion`)::
 
     world = SimWorld(gui=False, renderer="auto")       # "auto" | "tiny" | "egl"
     spec = world.reset("banana", "beige", "top", yaw=None, seed=0)   # -> SceneSpec
@@ -26,11 +28,9 @@ API (the grasp supervisor, the sim node and the evaluation are written against i
     world.move_to_approach_start()                     # teleport to 0.35 m from the object
     world.move_along_approach(fraction)                # straight line, 0 = 0.35 m, 1 = 0.20 m
     world.set_wrist_angle(rad); world.wrist_angle()    # wrist_3, within its limits
-    world.apply_camera_twist(twist6, dt)               # (vx vy vz wx wy wz) in the camera frame
     world.open_gripper(); world.close_gripper()        # -> close returns True if it holds something
     world.lift(dz=0.10)                                # straight up, keeps squeezing
     world.joint_states()                               # name -> (position, velocity, effort)
-    world.set_joint_targets(q6)                        # joint-space command (position control)
     world.outside_rgb()                                # a view of the whole scene
     world.close()                                      # also a context manager
 
@@ -38,10 +38,6 @@ API (the grasp supervisor, the sim node and the evaluation are written against i
 again): it is moved far below the floor (out of every view, touching nothing) and made static
 (mass 0) so that it stays there; its id stays valid, so ``object_pose()``, ``object_mask()``
 (empty) and ``ground_truth()`` (``visible`` False) still answer.
-
-The camera twist follows ViSP's camera frame: z forward along the optical axis, x right, y down;
-linear m/s, angular rad/s. It becomes joint velocities through the camera link's Jacobian
-(``calculateJacobian``), scaled down as a whole when a joint would exceed its velocity limit.
 
 Renderers: with ``"auto"`` the eglRenderer plugin is loaded and probed (a body drawn, found in the
 segmentation buffer); if that fails TinyRenderer is used. See ``bench/bench_sim.py`` for the
@@ -57,7 +53,6 @@ from dataclasses import dataclass
 import numpy as np
 from fastorient.sim.bullet import BulletClient, pybullet as p
 
-from fastorient.sim import urdf_model
 from fastorient.sim.approaches import Approach, make_approach
 from fastorient.sim.backgrounds import (BACKGROUND_NAMES, build_background, table_top,
                                          table_top_position)
@@ -67,7 +62,8 @@ from fastorient.sim.names import require_name
 from fastorient.sim.native_output import native_stdout_to_stderr
 from fastorient.sim.objects import ObjectSpec, get_object, long_axis_endpoints, spawn_object
 from fastorient.sim.physics import TIME_STEP
-from fastorient.sim.robot import HOME_Q, UR10, rot_to_quat, rotation_error
+from fastorient.sim.robot import UR10, rot_to_quat
+from fastorient.sim.scripted_motion import ScriptedMotion
 from fastorient.sim.scene import ROBOT_BASE, ROBOT_YAW, TABLE, SceneSpec, place
 from fastorient.vision.axial import wrap_axial
 
@@ -78,14 +74,6 @@ RENDER_TOLERANCE = 1e-5
 #: Where hide_object() puts the target: below the floor, far from the robot and the table.
 HIDDEN_POSITION = (5.0, 5.0, -20.0)
 
-# IK seeds that lead to an elbow-up arm for each kind of approach (tried in order).
-_IK_SEEDS = (
-    HOME_Q,
-    (0.33, -1.36, -2.28, -0.57, 1.41, 0.29),
-    (0.8, -1.43, -2.84, -2.01, -0.77, 3.14),
-    (0.45, -1.72, -2.54, -2.02, -1.12, -3.14),
-)
-_CLEARANCE = 0.07  # lowest elbow/wrist/tool frame above the table at the approach start (m)
 
 
 @dataclass(frozen=True)
@@ -97,7 +85,7 @@ class Pose:
     quaternion: tuple[float, float, float, float]
 
 
-class SimWorld:
+class SimWorld(ScriptedMotion):
     """The simulated UR10 + gripper + wrist camera + table + object.
 
     Args:
@@ -400,191 +388,3 @@ class SimWorld:
             if not any(c[9] > 0.05 for c in contacts):
                 return False
         return True
-
-    # ---------------------------------------------------------------- motion
-    def joint_states(self) -> dict[str, tuple[float, float, float]]:
-        """name -> (position, velocity, effort) of the six arm and two finger joints."""
-        self._require_scene()
-        return self.robot.joint_states()
-
-    def set_joint_targets(self, q, wait: bool = False, timeout: float = 10.0) -> bool:
-        """Position-control the six arm joints toward ``q`` (rad) within the velocity limits."""
-        self._require_scene()
-        q = np.asarray(q, dtype=float)
-        if q.shape != (6,) or not np.all(np.isfinite(q)):
-            raise ValueError(f"expected 6 finite joint positions, got {q!r}")
-        self.robot.set_arm_target(q)
-        return self._wait_arm(timeout) if wait else True
-
-    def _wait_arm(self, timeout: float, tol: float = 2e-3) -> bool:
-        for _ in range(int(timeout / TIME_STEP)):
-            if (np.max(np.abs(self.robot.arm_q() - self.robot.arm_target)) < tol
-                    and np.max(np.abs(self.robot.arm_qd())) < 0.02):
-                return True
-            self.step(1)
-        return False
-
-    def _ik(self, position, rotation, seeds=None) -> np.ndarray | None:
-        seeds = [self.robot.arm_q()] if seeds is None else seeds
-        for seed in seeds:
-            q = self.robot.inverse(position, rotation, q_seed=seed)
-            if q is not None:
-                return q
-        return None
-
-    def move_to_approach_start(self) -> None:
-        """Teleport the arm so the camera is at the approach's start, fingers open (set-up).
-
-        Of the IK solutions from a few known seeds (then, if none is clear, from seeded random
-        ones), the one closest to the home pose whose elbow and wrist stay above the table wins.
-        """
-        self._require_scene()
-        rot = self.approach.camera_rotation()
-        pos = self.approach.camera_position(0.0)
-        home = np.array(HOME_Q)
-        rng = np.random.default_rng(12345)
-        seeds = [np.array(s) for s in _IK_SEEDS]
-        best = None
-        for batch in (seeds, [rng.uniform(-math.pi, math.pi, 6) for _ in range(40)]):
-            for seed in batch:
-                q = self.robot.inverse(pos, rot, q_seed=seed)
-                if q is None:
-                    continue
-                q = (q + math.pi) % (2 * math.pi) - math.pi  # same pose, joints in [-pi, pi)
-                if self.robot.lowest_link_height(q) < TABLE.top_z + _CLEARANCE:
-                    continue
-                cost = float(np.sum(((q - home + math.pi) % (2 * math.pi) - math.pi) ** 2))
-                if best is None or cost < best[0]:
-                    best = (cost, q)
-            if best is not None:
-                break
-        if best is None:
-            raise RuntimeError(f"approach start of {self.approach.name!r} is out of reach")
-        self.robot.reset_arm(best[1])
-        self.robot.reset_fingers(urdf_model.FINGER_TRAVEL)
-        self._frame_cache = None
-
-    def move_camera_linear(self, position, rotation=None, speed: float = 0.15,
-                           timeout: float = 10.0) -> bool:
-        """Move the camera in a straight line to ``position`` (keeping or slerping to ``rotation``).
-
-        Returns False (and holds where it is) when a waypoint is out of reach or time runs out.
-        """
-        self._require_scene()
-        start = self.camera_pose()
-        target = np.asarray(position, dtype=float)
-        rot1 = start.rotation if rotation is None else np.asarray(rotation, dtype=float)
-        q0, q1 = start.quaternion, rot_to_quat(rot1)
-        dist = float(np.linalg.norm(target - start.position))
-        turn = rotation_error(start.rotation, rot1)
-        duration = max(dist / speed, turn / math.radians(90), 0.05)
-        n = max(1, int(duration / TIME_STEP / 4))
-        for k in range(1, n + 1):
-            s = k / n
-            quat = self.bullet.getQuaternionSlerp(q0, q1, s)
-            rot = np.array(self.bullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
-            q = self._ik(start.position + s * (target - start.position), rot,
-                         seeds=[self.robot.arm_target])
-            if q is None:
-                self.robot.set_arm_target(self.robot.arm_q())
-                return False
-            self.robot.set_arm_target(q)
-            self.step(4)
-        return self._wait_arm(timeout)
-
-    def move_along_approach(self, fraction: float, speed: float = 0.15,
-                            timeout: float = 10.0) -> bool:
-        """Move the camera along the approach line to ``fraction`` (0 = 0.35 m, 1 = 0.20 m).
-
-        The current wrist rotation is kept. Returns True when the pose is reached.
-        """
-        self._require_scene()
-        if not math.isfinite(fraction):
-            raise ValueError(f"fraction must be finite, got {fraction!r}")
-        return self.move_camera_linear(self.approach.camera_position(float(fraction)),
-                                       speed=speed, timeout=timeout)
-
-    def wrist_angle(self) -> float:
-        """The wrist_3 joint angle (rad)."""
-        self._require_scene()
-        return float(self.robot.arm_q()[5])
-
-    def wrist_limits(self) -> tuple[float, float, float]:
-        """(lower, upper, max velocity) of wrist_3."""
-        return urdf_model.JOINT_LIMITS["wrist_3_joint"][:3]
-
-    def set_wrist_angle(self, angle: float, wait: bool = True, timeout: float = 5.0) -> bool:
-        """Turn wrist_3 to ``angle`` (rad, clipped to its limits) at up to its velocity limit."""
-        self._require_scene()
-        if not math.isfinite(angle):
-            raise ValueError(f"wrist angle must be finite, got {angle!r}")
-        q = self.robot.arm_target.copy()
-        q[5] = angle
-        self.robot.set_arm_target(q)
-        return self._wait_arm(timeout) if wait else True
-
-    def apply_camera_twist(self, twist, dt: float) -> np.ndarray:
-        """Move the camera with a twist (vx, vy, vz, wx, wy, wz) in its own frame for ``dt`` s.
-
-        Returns the joint velocities used (rad/s), after scaling to the velocity limits.
-        """
-        self._require_scene()
-        twist = np.asarray(twist, dtype=float)
-        if twist.shape != (6,) or not np.all(np.isfinite(twist)):
-            raise ValueError(f"expected a finite 6-vector twist, got {twist!r}")
-        if not (math.isfinite(dt) and dt > 0):
-            raise ValueError(f"dt must be positive, got {dt!r}")
-        rot = self.camera_pose().rotation
-        v_world = np.concatenate([rot @ twist[:3], rot @ twist[3:]])
-        jac = self.robot.jacobian(urdf_model.CAMERA_OPTICAL_FRAME)
-        damping = 1e-4
-        qd = jac.T @ np.linalg.solve(jac @ jac.T + damping * np.eye(6), v_world)
-        ratio = np.max(np.abs(qd) / self.robot.max_velocity)
-        if ratio > 1:
-            qd = qd / ratio
-        n = max(1, int(round(dt / TIME_STEP)))
-        self.robot.set_arm_velocity(qd)
-        self.step(n)
-        self.robot.set_arm_target(self.robot.arm_q())
-        return qd
-
-    def open_gripper(self, wait: bool = True, timeout: float = 1.5) -> bool:
-        """Open both fingers fully."""
-        self._require_scene()
-        self.robot.set_finger_target(urdf_model.FINGER_TRAVEL)
-        if not wait:
-            return True
-        for _ in range(int(timeout / TIME_STEP)):
-            if np.all(self.robot.finger_q() > urdf_model.FINGER_TRAVEL - 1e-3):
-                return True
-            self.step(1)
-        return False
-
-    def close_gripper(self, wait: bool = True, force: float = urdf_model.FINGER_FORCE,
-                      timeout: float = 2.0) -> bool:
-        """Close both fingers with a force limit; True if they stopped on the object (held)."""
-        self._require_scene()
-        self.robot.set_finger_target(0.0, force=force)
-        if not wait:
-            return True
-        still = 0
-        for _ in range(int(timeout / TIME_STEP)):
-            self.step(1)
-            speeds = [s[1] for s in self.bullet.getJointStates(self.robot.id,
-                                                               self.robot.body.fingers)]
-            still = still + 1 if max(abs(v) for v in speeds) < 1e-3 else 0
-            if still > 24 or np.all(self.robot.finger_q() < 1e-3):
-                break
-        self.step(24)
-        return self.is_held()
-
-    def lift(self, dz: float = 0.10, speed: float = 0.10, timeout: float = 10.0) -> bool:
-        """Raise the gripper straight up by ``dz`` (m) keeping its orientation and grip."""
-        self._require_scene()
-        if not math.isfinite(dz):
-            raise ValueError(f"dz must be finite, got {dz!r}")
-        pose = self.camera_pose()
-        ok = self.move_camera_linear(pose.position + np.array([0.0, 0.0, dz]), speed=speed,
-                                     timeout=timeout)
-        self.step(24)
-        return ok
