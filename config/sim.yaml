@@ -40,6 +40,7 @@ grasp_supervisor:
   # rate: 50.0               # [Hz] supervisor ticks (the arm bridge's watchdog is 0.1 s)
   # info_timeout: 5.0        # [s] wait for camera_info, joint_states, tf and the gripper at a goal's start
   # tf_timeout: 0.25         # [s] an older camera pose from tf is no pose: nothing moves on it
+  # settle_timeout: 1.0      # [s] at the end, wait this long at most for the arm to stop
   # camera_frame: wrist_camera_optical_frame
   # world_frame: world       # the frame of surface_z
   # gripper_action: gripper_controller/gripper_cmd  # control_msgs/GripperCommand action
@@ -61,11 +62,12 @@ grasp_supervisor:
   # servo_position_tolerance: 0.003  # [m, normalized features] converged below this error
   # servo_max_steps: 60      # SERVO gives up after this many steps
   # lost_frames: 5           # target missing this many frames in a row: abort, zero twist
-  # servo_twist_hold: 0.12   # [s] the last servo twist is kept this long between frames
+  # servo_twist_hold: 0.2    # [s] the last servo twist is kept until this long after its frame was taken
   # stale_after: 0.5         # [s] a frame older than this is not used
   # stale_timeout: 2.0       # [s] no fresh frame for this long: abort
   # target_max_range: 0.55   # [m] targets only where a pixel's ray meets the table this close
   # refine_frames: 5         # the second look from above after a tilted view
+  # wrist_margin: 0.2        # [rad] wrist targets stay this far inside wrist_3's limits (the bridge refuses closer)
   # timeout_orient: 15.0     # [s] per-stage limits (ORIENT's clock stops while it waits for frames)
   # timeout_servo: 20.0
   # timeout_grasp: 15.0

@@ -57,6 +57,7 @@ NODE_PARAMS = {
     "timeout": Param(60.0, float, positive, "[s] whole-goal limit when the goal says 0"),
     "info_timeout": Param(5.0, float, positive, "[s] wait for camera_info, joint_states, tf, the gripper"),
     "tf_timeout": Param(0.25, float, positive, "[s] an older camera pose is no pose: nothing moves on it"),
+    "settle_timeout": Param(1.0, float, positive, "[s] at the end, wait this long at most for the arm to stop"),
     "camera_frame": Param("wrist_camera_optical_frame", str, doc="the wrist camera's optical frame"),
     "world_frame": Param("world", str, doc="the frame of ~surface_z (tf parent of the arm)"),
     "surface_z": Param(None, float, finite, "[m] the table top's height in ~world_frame (required)"),
@@ -112,6 +113,7 @@ class GraspSupervisorNode:
         self._joints = None           # (arm q (6,), finger gap or None)
         self._gripper = None          # GripperState of the last finished goal
         self._twisting = False
+        self._speed = None            # fastest arm joint (rad/s) in the last joint_states, if given
 
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
@@ -157,6 +159,9 @@ class GraspSupervisorNode:
         fingers = [pos[n] for n in self.node_cfg["finger_joints"] if n in pos]
         gap = float(np.sum(fingers)) if fingers and len(fingers) == len(self.node_cfg["finger_joints"]) else None
         self._joints = (tuple(float(pos[n]) for n in arm), gap)
+        if len(msg.velocity) == len(msg.name):
+            vel = dict(zip(msg.name, msg.velocity))
+            self._speed = max(abs(float(vel[n])) for n in arm)
 
     def _on_gripper_done(self, seq, state, result):
         if result is None:
@@ -225,7 +230,20 @@ class GraspSupervisorNode:
             if not sup.done:
                 self._wake.wait(1.0 / self.node_cfg["rate"])
                 self._wake.clear()
+        self._settle()
         self._finish(sup, reason_override)
+
+    def _settle(self, still=0.02):
+        """After the STOP: wait (up to ~settle_timeout) until no arm joint moves faster than ``still``
+        rad/s, so that a result means the arm has stopped. Without velocities in joint_states, no wait."""
+        deadline = time.monotonic() + self.node_cfg["settle_timeout"]
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            speed = self._speed
+            if speed is None or speed < still:
+                return
+            time.sleep(0.02)
+        rospy.logwarn("grasp_supervisor: the arm still moves %.3f rad/s %g s after the stop", self._speed,
+                      self.node_cfg["settle_timeout"])
 
     def _send(self, act):
         """Carry out one Actuation: twist, wrist target, gripper goal, or stop."""

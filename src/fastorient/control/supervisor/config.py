@@ -45,8 +45,9 @@ class SupervisorConfig:
             servo_settle_steps, servo_min_steps, servo_max_steps, servo_accept_error, lost_frames,
             servo_min_depth, servo_max_depth, servo_fit, servo_switch_ratio: the SERVO stage's
             (:class:`~fastorient.control.servo_stage.ServoConfig`, same defaults).
-        servo_twist_hold: between camera frames the last servo twist is kept this long (s),
-            then the arm holds still until a new frame comes.
+        servo_twist_hold: between camera frames the last servo twist is kept until this long
+            after its frame was taken (s), then the arm holds still until a new frame comes: a
+            late frame moves the arm for less time.
         stale_after: a frame older than this is stale (s).
         stale_timeout: no fresh frame for this long aborts (s).
         timeouts: stage -> seconds. ORIENT's clock stops while it waits for camera frames (a
@@ -58,6 +59,8 @@ class SupervisorConfig:
         refine_frames: after a tilted view's top-down pre-grasp, look again with this many frames
             from straight above and correct the wrist; 0 = no second look.
         wrist_tolerance: a wrist rotation within this is skipped (rad).
+        wrist_margin: wrist targets stay this far inside wrist_3's limits (rad), beyond the arm
+            bridge's joint_margin (0.1 rad), within which it would refuse them.
         top_tilt: a camera tilted more than this from straight down (rad) takes the grasp from
             a top-down pre-grasp pose instead of turning the wrist in place.
         pregrasp_height: camera height above the object's centre at the pre-grasp (m).
@@ -93,7 +96,7 @@ class SupervisorConfig:
     servo_max_depth: float = _SERVO.max_depth
     servo_fit: float = _SERVO.fit
     servo_switch_ratio: float = _SERVO.switch_ratio
-    servo_twist_hold: float = 0.12
+    servo_twist_hold: float = 0.2
     stale_after: float = 0.5
     stale_timeout: float = 2.0
     timeouts: dict = field(default_factory=lambda: {
@@ -102,6 +105,7 @@ class SupervisorConfig:
     target_max_range: float = 0.55
     refine_frames: int = 5
     wrist_tolerance: float = math.radians(0.5)
+    wrist_margin: float = 0.2
     top_tilt: float = math.radians(15.0)
     pregrasp_height: float = 0.28
     robot_xy: tuple = (0.0, 0.0)

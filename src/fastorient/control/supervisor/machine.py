@@ -73,7 +73,7 @@ class GraspSupervisor(LookStages, GraspStages):
         config: :class:`SupervisorConfig` (None = defaults).
         detector: a :class:`fastorient.FastOrient` (``detect`` and ``estimate`` are used).
         wrist_rule: ``f(gripper_angle, wrist_now) -> wrist target`` (rad); None uses
-            :func:`library_wrist_rule`.
+            :func:`library_wrist_rule` within wrist_3's limits less ``config.wrist_margin``.
         servo_factory: ``f(intrinsics, desired_area_px, depth) -> VispMomentServo``-like; None
             builds one from the config.
     """
@@ -88,7 +88,16 @@ class GraspSupervisor(LookStages, GraspStages):
             raise ValueError(f"n_frames must be >= 1, got {self.config.n_frames}")
         self.servo_config = self.config.servo_config()
         self.detector = detector
-        self.wrist_rule = wrist_rule or library_wrist_rule
+        if wrist_rule is None:
+            lo, hi = WristLimits().lower, WristLimits().upper
+            if self.config.joint_lower is not None and self.config.joint_upper is not None:
+                lo, hi = float(self.config.joint_lower[5]), float(self.config.joint_upper[5])
+            m = self.config.wrist_margin
+            limits = WristLimits(lo + m, hi - m)
+
+            def wrist_rule(gripper_angle, wrist_now):
+                return library_wrist_rule(gripper_angle, wrist_now, limits)
+        self.wrist_rule = wrist_rule
         self.servo_factory = servo_factory
         self._reset()
 
@@ -224,7 +233,9 @@ class GraspSupervisor(LookStages, GraspStages):
             self._twist = None
             return self._hold(step.message)
         cmd = Command(CommandKind.TWIST, self.stage, self._seq, twist=step.twist, message=step.message)
-        self._twist = (cmd, t)
+        # Kept until servo_twist_hold after the frame was taken: a frame that arrives late (a
+        # loaded machine) moves the arm for less time, so latency cannot make the loop overshoot.
+        self._twist = (cmd, obs.frame_stamp if obs.frame_stamp is not None else t)
         return cmd
 
     # ------------------------------------------------------------------ helpers
