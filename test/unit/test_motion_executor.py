@@ -58,11 +58,18 @@ def test_a_cartesian_move_ends_at_its_target_within_tolerance_and_speed():
 
 def test_a_move_that_makes_no_progress_fails_but_a_backoff_is_done_where_it_stops():
     pos0 = np.array([0.5, 0.0, 1.0])
-    ex, _, _, t, _ = run_move(move_cmd(CommandKind.INSERT, pos0 + [0, 0, -0.05], DOWN), pos0, DOWN, follow=False)
+    ex, _, _, t, _ = run_move(move_cmd(CommandKind.LIFT, pos0 + [0, 0, 0.05], DOWN), pos0, DOWN, follow=False)
     assert ex.failed_seq == 1 and ex.done_seq == -1 and "no progress" in ex.message
     assert t == pytest.approx(ex.config.stall_time, abs=3 * DT)
     ex, _, _, _, _ = run_move(move_cmd(CommandKind.BACKOFF, pos0 + [0, 0, 0.1], DOWN), pos0, DOWN, follow=False)
     assert ex.done_seq == 1 and ex.failed_seq == -1 and "short" in ex.message
+
+
+def test_a_blocked_final_approach_ends_there_soon_instead_of_pushing():
+    pos0 = np.array([0.5, 0.0, 1.0])
+    ex, _, _, t, _ = run_move(move_cmd(CommandKind.INSERT, pos0 + [0, 0, -0.05], DOWN), pos0, DOWN, follow=False)
+    assert ex.done_seq == 1 and ex.failed_seq == -1 and "blocked" in ex.message
+    assert t == pytest.approx(ex.config.insert_stall_time, abs=3 * DT) and t < ex.config.stall_time
 
 
 def test_a_bad_target_fails_at_once_without_motion():

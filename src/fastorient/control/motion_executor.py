@@ -13,7 +13,9 @@ Discrete motions report back through ``done_seq`` / ``failed_seq`` (the supervis
 ``Observation`` fields): a Cartesian move is done when the camera is within tolerance of its
 target; it fails when it makes no progress for ``stall_time`` (a joint limit, the bridge's
 workspace box, a singularity) or takes longer than ``move_timeout`` -- except a BACKOFF, which
-only has to get farther from the object: where the arm goes no farther it is done. A wrist rotation is done
+only has to get farther from the object (where the arm goes no farther it is done), and the
+final approach (INSERT), which is done where something blocks the fingers for
+``insert_stall_time``: the gripper closes there instead of pushing on. A wrist rotation is done
 when wrist_3 is within ``wrist_tolerance``; a gripper goal when its result arrives.
 """
 from __future__ import annotations
@@ -43,6 +45,9 @@ class MotionConfig:
         rotation_tolerance: ... and this angle (rad).
         stall_time: a move that got no closer by ``stall_progress`` for this long fails (s).
         stall_progress: see ``stall_time`` (m; rotations count at 0.1 m per rad).
+        insert_stall_time: the final approach that got no closer for this long is blocked (the
+            fingers are on the object or the table): it ends there, done, and the gripper closes,
+            rather than pushing on (s).
         move_timeout: a Cartesian move fails after this long (s).
         wrist_tolerance: a wrist rotation is done within this of its target (rad; above the arm
             bridge's own wrist_tolerance, where it stops turning).
@@ -58,6 +63,7 @@ class MotionConfig:
     rotation_tolerance: float = math.radians(0.5)
     stall_time: float = 1.5
     stall_progress: float = 0.002
+    insert_stall_time: float = 0.4
     move_timeout: float = 20.0
     wrist_tolerance: float = 0.015
     wrist_timeout: float = 8.0
@@ -67,8 +73,8 @@ class MotionConfig:
 
     def __post_init__(self):
         for name in ("gain", "max_angular", "position_tolerance", "rotation_tolerance", "stall_time",
-                     "stall_progress", "move_timeout", "wrist_tolerance", "wrist_timeout", "gripper_timeout",
-                     "open_gap"):
+                     "stall_progress", "insert_stall_time", "move_timeout", "wrist_tolerance",
+                     "wrist_timeout", "gripper_timeout", "open_gap"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"MotionConfig.{name} must be a finite number > 0, got {value!r}")
@@ -225,12 +231,16 @@ class MotionExecutor:
             err = ep + 0.1 * er
             act.twist = cartesian_twist(position, rotation, a.position, a.rotation, a.speed, c.gain,
                                         c.max_angular)
+        blocked_after = c.insert_stall_time if a.kind == CommandKind.INSERT else c.stall_time
         if err < self._best - c.stall_progress:
             self._best, self._best_t = err, t
-        elif t - self._best_t > c.stall_time:
+        elif t - self._best_t > blocked_after:
             act.twist = np.zeros(6)
             if a.kind == CommandKind.BACKOFF and position is not None:  # as far back as the arm goes
                 self._finish(True, f"BACKOFF stopped {err * 100:.1f} cm short (the arm goes no farther)")
+                return
+            if a.kind == CommandKind.INSERT and position is not None:  # the fingers are on something
+                self._finish(True, f"INSERT blocked {err * 100:.1f} cm short: closing there")
                 return
             self._finish(False, f"{a.kind.value}: no progress for {c.stall_time:g} s "
                                 "(joint limits, workspace or singularity)")
