@@ -78,15 +78,32 @@ def test_a_bad_target_fails_at_once_without_motion():
     assert ex.failed_seq == 1 and not np.any(act.twist)
 
 
-def test_no_pose_holds_still_and_then_fails():
+def test_no_pose_holds_still_waits_and_fails_only_at_the_move_timeout():
     ex = MotionExecutor()
-    cmd = move_cmd(CommandKind.INSERT, [0, 0, 0.5], DOWN)
+    cmd = move_cmd(CommandKind.LIFT, [0, 0, 0.5], DOWN)
     t = 0.0
-    while ex.failed_seq != 1 and t < 5.0:
+    while ex.failed_seq != 1 and t < 30.0:
         act = ex.step(cmd, t, None, None)
         assert not np.any(act.twist)
         t += DT
-    assert ex.failed_seq == 1
+    assert ex.failed_seq == 1 and "not there after" in ex.message
+    assert t == pytest.approx(ex.config.move_timeout, abs=3 * DT)
+
+
+def test_a_pose_that_comes_back_after_a_gap_finishes_the_move():
+    ex = MotionExecutor()
+    pos, rot = np.array([0.0, 0.0, 0.6]), DOWN
+    cmd = move_cmd(CommandKind.INSERT, [0, 0, 0.5], DOWN)
+    t = 0.0
+    for i in range(600):
+        gap = 20 <= i < 120  # two seconds without tf: longer than any stall time
+        act = ex.step(cmd, t, None if gap else pos, None if gap else rot)
+        if not gap:
+            pos, rot = integrate(pos, rot, act.twist)
+        t += DT
+        if ex.done_seq == 1 or ex.failed_seq == 1:
+            break
+    assert ex.done_seq == 1 and "INSERT done" in ex.message
 
 
 def test_wrist_rotation_sends_the_target_once_and_is_done_when_the_wrist_is_there():

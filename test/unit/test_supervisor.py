@@ -458,3 +458,33 @@ def test_servo_aims_anew_when_another_region_takes_over():
     assert sup.result.success, sup.result.reason
     assert sup.result.servo_retargets == 1
     assert sup.servo_stage.servo.desired_area_px < 0.6 * goal  # a quarter of the area, aimed closer
+
+
+def test_a_missing_camera_pose_holds_the_grasp_until_tf_is_back():
+    # tf drops out as ORIENT decides and as SERVO converges: nothing that needs the pose starts
+    # (no wrist turn, no final approach; the image-based servo may go on), then the grasp goes on.
+    world = CameraWorld(angle_deg=30.0)
+    sup = GraspSupervisor(SupervisorConfig(), FastOrient())
+    sup.start(world.t)
+    window, gaps, held_in = 0, 0, set()
+    for _ in range(600):
+        obs = world.observe()
+        if window == 0 and gaps == 0 and sup.stage == Stage.ORIENT and len(sup._frames) == 14:
+            window = 5
+        if window == 0 and gaps == 5 and sup.stage == Stage.SERVO and sup.servo_stage is not None \
+                and sup.servo_stage.error < 0.005:
+            window = 8
+        if window:
+            obs.camera_position = obs.camera_rotation = None
+        cmd = sup.update(obs)
+        if window:
+            assert cmd.kind not in MOTION_KINDS, cmd
+            assert sup.stage != Stage.ORIENT or not cmd.moves, cmd
+            held_in.add(sup.stage)
+            window -= 1
+            gaps += 1
+        world.execute(cmd)
+        if sup.done:
+            break
+    assert gaps == 13 and {Stage.ORIENT, Stage.GRASP} <= held_in, (gaps, held_in)
+    assert sup.result.success, sup.result.reason

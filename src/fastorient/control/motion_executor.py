@@ -220,8 +220,10 @@ class MotionExecutor:
         if t - self._t0 > c.move_timeout:
             self._finish(False, f"{a.kind.value}: not there after {c.move_timeout:g} s")
             return
-        if position is None or rotation is None:  # no pose: hold still; the stall check runs on
-            err = math.inf
+        if position is None or rotation is None:
+            # No (fresh) pose: hold still and wait; the stall clock waits too, move_timeout does not.
+            self._best_t = t
+            return
         else:
             dp, dr = pose_error(position, rotation, a.position, a.rotation)
             ep, er = float(np.linalg.norm(dp)), float(np.linalg.norm(dr))

@@ -20,14 +20,18 @@ from fastorient.sim import urdf_model
 
 
 class GraspStages:
-    """GRASP's sub-steps: "inserting", "closing"."""
+    """GRASP's sub-steps: "to insert" (waiting for a pose), "inserting", "closing"."""
 
     def _start_insert(self, obs, t):
-        cfg = self.config
         self._enter(Stage.GRASP, t)
-        depth = self.servo_stage.depth_estimate if self.servo_stage is not None else self._depth
+        self._sub = "to insert"
+        return self._insert(obs, t)
+
+    def _insert(self, obs, t):
+        cfg = self.config
         if obs.camera_position is None or obs.camera_rotation is None:
-            return self._finish(Stage.ABORTED, t, "no camera pose (tf) for the final approach")
+            return self._hold("waiting for the camera pose (tf) for the final approach")
+        depth = self.servo_stage.depth_estimate if self.servo_stage is not None else self._depth
         rot = np.asarray(obs.camera_rotation, dtype=float)
         down = -float(rot[2, 2])
         if obs.surface_z is not None and down > 0.5:
@@ -52,11 +56,15 @@ class GraspStages:
                           f"final approach {distance * 100:.1f} cm")
 
     def _grasp(self, obs, frame, t):
+        if self._sub == "to insert":
+            return self._insert(obs, t)
         if not self._motion_done(obs):
             return self._hold(self._sub)
         if self._sub == "inserting":
             self._sub = "closing"
             return self._motion(CommandKind.CLOSE_GRIPPER, message="close the gripper")
+        if obs.camera_position is None or obs.camera_rotation is None:
+            return self._hold("closed: waiting for the camera pose (tf) for the lift")
         g, pending = obs.gripper, self._pending
         if g is None or (pending is not None and g.seq != pending.seq):
             return self._finish(Stage.ABORTED, t, "no result from the gripper")
@@ -65,8 +73,6 @@ class GraspStages:
             return self._finish(Stage.ABORTED, t, f"nothing between the fingers: the gripper closed to "
                                 f"{g.position * 1000:.1f} mm without stalling")
         self._enter(Stage.LIFT, t)
-        if obs.camera_position is None or obs.camera_rotation is None:
-            return self._finish(Stage.ABORTED, t, "no camera pose (tf) for the lift")
         self._lift_from = float(obs.camera_position[2])
         target = np.asarray(obs.camera_position, dtype=float) + np.array([0.0, 0.0, self.config.lift_height])
         return self._move(CommandKind.LIFT, target, obs.camera_rotation, self.config.lift_speed,

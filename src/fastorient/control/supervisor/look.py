@@ -49,9 +49,15 @@ class LookStages:
 
     def _look(self, obs, frame, t):
         cfg = self.config
-        est = self._collect(obs, self._after_motion(obs, frame, t), cfg.n_frames)
+        est = self._decided_on
         if est is None:
-            return self._hold(f"frames {len(self._frames)}/{cfg.n_frames}")
+            est = self._collect(obs, self._after_motion(obs, frame, t), cfg.n_frames)
+            if est is None:
+                return self._hold(f"frames {len(self._frames)}/{cfg.n_frames}")
+        if obs.camera_position is None or obs.camera_rotation is None:
+            self._decided_on = est  # decide once tf gives the pose again (ORIENT's timeout bounds it)
+            return self._hold("waiting for the camera pose (tf)")
+        self._decided_on = None
         self.estimate = est
         hits = [d for d in est.detections if d.found]
         self.last_detection = hits[-1] if hits else est.detections[-1]
@@ -60,8 +66,7 @@ class LookStages:
         majors = [d.major_axis for d in hits if math.isfinite(d.major_axis)]
         too_big = bool(majors) and obs.intrinsics is not None and float(np.median(majors)) > \
             cfg.servo_fit * min(obs.intrinsics.width, obs.intrinsics.height)
-        if (not est.found or too_big) and cfg.retry_backoff > 0 and not self._retried \
-                and obs.camera_position is not None and obs.camera_rotation is not None:
+        if (not est.found or too_big) and cfg.retry_backoff > 0 and not self._retried:
             # Not seen, or so long that turned along the image's short side it would cover the
             # border (where FastOrient's improved mode learns the background): look from farther.
             self._retried = True

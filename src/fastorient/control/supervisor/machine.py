@@ -122,6 +122,7 @@ class GraspSupervisor(LookStages, GraspStages):
         self._t0 = 0.0
         self._frame_wait = 0.0           # ORIENT time spent waiting for frames (not charged)
         self._search = None              # the look's search mask (the camera holds still)
+        self._decided_on = None          # a finished look waiting for a camera pose
         self.refined_estimate = None     # the top-down second look's Estimate
         self._look_after = 0.0           # a look takes frames stamped after this
         self._depth = self.config.default_depth   # camera-to-object distance where ORIENT looks
