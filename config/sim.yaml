@@ -65,7 +65,7 @@ grasp_supervisor:
   # servo_twist_hold: 0.2    # [s] the last servo twist is kept until this long after its frame was taken
   # stale_after: 0.5         # [s] a frame older than this is not used
   # stale_timeout: 2.0       # [s] no fresh frame for this long: abort
-  # target_max_range: 0.55   # [m] targets only where a pixel's ray meets the table this close
+  # target_max_range: 0.45   # [m] targets only where a pixel's ray meets the table this close
   # refine_frames: 5         # the second look from above after a tilted view
   # wrist_margin: 0.2        # [rad] wrist targets stay this far inside wrist_3's limits (the bridge refuses closer)
   # timeout_orient: 15.0     # [s] per-stage limits (ORIENT's clock stops while it waits for frames)

@@ -55,7 +55,8 @@ class SupervisorConfig:
         total_timeout: the whole grasp's limit (s); 0 = none.
         target_max_range: the target must have a pixel whose ray meets the table within this
             horizontal distance of the camera (m): what lies beyond (a wall, a monitor, the far
-            end of a desk) is out of reach and never the target; 0 = anywhere.
+            end of a desk, clutter behind the object in a side view) is not the object the user
+            brought the camera to -- the paper's approach starts 35 cm from it; 0 = anywhere.
         refine_frames: after a tilted view's top-down pre-grasp, look again with this many frames
             from straight above and correct the wrist; 0 = no second look.
         wrist_tolerance: a wrist rotation within this is skipped (rad).
@@ -102,7 +103,7 @@ class SupervisorConfig:
     timeouts: dict = field(default_factory=lambda: {
         Stage.ORIENT: 15.0, Stage.SERVO: 20.0, Stage.GRASP: 15.0, Stage.LIFT: 10.0, Stage.VERIFY: 3.0})
     total_timeout: float = 60.0
-    target_max_range: float = 0.55
+    target_max_range: float = 0.45
     refine_frames: int = 5
     wrist_tolerance: float = math.radians(0.5)
     wrist_margin: float = 0.2

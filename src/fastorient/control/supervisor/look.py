@@ -76,8 +76,9 @@ class LookStages:
             return self._move(CommandKind.BACKOFF, back, rot, cfg.pregrasp_speed,
                               f"back off {cfg.retry_backoff * 100:.0f} cm and look again")
         if not est.found:
-            return self._finish(Stage.ABORTED, t, f"nothing in view: FastOrient found no target in "
-                                f"{len(est.detections)} frames (no wrist motion); bring the object into view")
+            where = f" within {cfg.target_max_range:g} m on the table" if cfg.target_max_range else ""
+            return self._finish(Stage.ABORTED, t, f"nothing in view: FastOrient found no target{where} in "
+                                f"{len(est.detections)} frames (no wrist motion); bring the camera to the object")
         centroid = self._centroid(est)
         self._depth = self._look_depth(obs, centroid, self._foot(est))
         self._info.look_depth = self._depth
