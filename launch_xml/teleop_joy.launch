@@ -18,7 +18,7 @@
   <arg name="scale_x" default="-0.05" doc="[m/s] camera x (right) at full deflection"/>
   <arg name="scale_y" default="-0.05" doc="[m/s] camera y (down)"/>
   <arg name="scale_z" default="0.05" doc="[m/s] camera z (forward)"/>
-  <arg name="camera_twist" default="/camera_twist" doc="where sim_node (or an arm driver) reads camera twists"/>
+  <arg name="camera_twist" default="/camera_twist" doc="where arm_bridge_node reads camera twists"/>
   <arg name="grasp_action" default="/grasp" doc="the grasp supervisor's action"/>
   <arg name="use_gaze" default="false" doc="also steer by gaze (dwell = grasp)"/>
   <arg name="gaze" default="/gaze" doc="gaze topic (geometry_msgs/PointStamped)"/>

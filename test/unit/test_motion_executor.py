@@ -65,6 +65,13 @@ def test_a_move_that_makes_no_progress_fails_but_a_backoff_is_done_where_it_stop
     assert ex.done_seq == 1 and ex.failed_seq == -1 and "short" in ex.message
 
 
+def test_a_move_that_stops_just_short_is_done_there():
+    pos0 = np.array([0.5, 0.0, 1.0])
+    ex, _, _, t, _ = run_move(move_cmd(CommandKind.LIFT, pos0 + [0.004, 0, 0], DOWN), pos0, DOWN, follow=False)
+    assert ex.done_seq == 1 and ex.failed_seq == -1 and "settled 4.0 mm" in ex.message
+    assert t == pytest.approx(ex.config.stall_time, abs=3 * DT)
+
+
 def test_a_blocked_final_approach_ends_there_soon_instead_of_pushing():
     pos0 = np.array([0.5, 0.0, 1.0])
     ex, _, _, t, _ = run_move(move_cmd(CommandKind.INSERT, pos0 + [0, 0, -0.05], DOWN), pos0, DOWN, follow=False)

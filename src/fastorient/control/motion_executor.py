@@ -43,7 +43,9 @@ class MotionConfig:
         max_angular: rotation speed cap of Cartesian moves (rad/s).
         position_tolerance: a move is done within this distance of its target (m) ...
         rotation_tolerance: ... and this angle (rad).
-        stall_time: a move that got no closer by ``stall_progress`` for this long fails (s).
+        stall_time: a move that got no closer by ``stall_progress`` for this long fails (s),
+            unless it stopped within ``near_tolerance`` and ``near_rotation`` of its target (a
+            held load, the joints' friction): then it is done there.
         stall_progress: see ``stall_time`` (m; rotations count at 0.1 m per rad).
         insert_stall_time: the final approach that got no closer for this long is blocked (the
             fingers are on the object or the table): it ends there, done, and the gripper closes,
@@ -64,6 +66,8 @@ class MotionConfig:
     stall_time: float = 1.5
     stall_progress: float = 0.002
     insert_stall_time: float = 0.4
+    near_tolerance: float = 0.01
+    near_rotation: float = math.radians(2.0)
     move_timeout: float = 20.0
     wrist_tolerance: float = 0.015
     wrist_timeout: float = 8.0
@@ -73,7 +77,8 @@ class MotionConfig:
 
     def __post_init__(self):
         for name in ("gain", "max_angular", "position_tolerance", "rotation_tolerance", "stall_time",
-                     "stall_progress", "insert_stall_time", "move_timeout", "wrist_tolerance",
+                     "stall_progress", "insert_stall_time", "near_tolerance", "near_rotation", "move_timeout",
+                     "wrist_tolerance",
                      "wrist_timeout", "gripper_timeout", "open_gap"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
@@ -224,25 +229,27 @@ class MotionExecutor:
             # No (fresh) pose: hold still and wait; the stall clock waits too, move_timeout does not.
             self._best_t = t
             return
-        else:
-            dp, dr = pose_error(position, rotation, a.position, a.rotation)
-            ep, er = float(np.linalg.norm(dp)), float(np.linalg.norm(dr))
-            if ep < c.position_tolerance and er < c.rotation_tolerance:
-                self._finish(True, f"{a.kind.value} done")
-                return
-            err = ep + 0.1 * er
-            act.twist = cartesian_twist(position, rotation, a.position, a.rotation, a.speed, c.gain,
-                                        c.max_angular)
+        dp, dr = pose_error(position, rotation, a.position, a.rotation)
+        ep, er = float(np.linalg.norm(dp)), float(np.linalg.norm(dr))
+        if ep < c.position_tolerance and er < c.rotation_tolerance:
+            self._finish(True, f"{a.kind.value} done")
+            return
+        err = ep + 0.1 * er
+        near = ep < c.near_tolerance and er < c.near_rotation
+        act.twist = cartesian_twist(position, rotation, a.position, a.rotation, a.speed, c.gain, c.max_angular)
         blocked_after = c.insert_stall_time if a.kind == CommandKind.INSERT else c.stall_time
         if err < self._best - c.stall_progress:
             self._best, self._best_t = err, t
         elif t - self._best_t > blocked_after:
             act.twist = np.zeros(6)
-            if a.kind == CommandKind.BACKOFF and position is not None:  # as far back as the arm goes
+            if a.kind == CommandKind.BACKOFF:  # as far back as the arm goes
                 self._finish(True, f"BACKOFF stopped {err * 100:.1f} cm short (the arm goes no farther)")
                 return
-            if a.kind == CommandKind.INSERT and position is not None:  # the fingers are on something
+            if a.kind == CommandKind.INSERT:  # the fingers are on something
                 self._finish(True, f"INSERT blocked {err * 100:.1f} cm short: closing there")
+                return
+            if near:  # stopped just short (a held load, the joints' friction): close enough
+                self._finish(True, f"{a.kind.value} settled {ep * 1000:.1f} mm, {math.degrees(er):.1f} deg short")
                 return
             self._finish(False, f"{a.kind.value}: no progress for {c.stall_time:g} s "
                                 "(joint limits, workspace or singularity)")
