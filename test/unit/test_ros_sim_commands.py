@@ -1,11 +1,12 @@
-"""sim_node's request checks and message numbers (fastorient.ros.sim_commands), no master."""
+"""sim_node's request checks and message numbers (fastorient.ros.sim_commands) and the tf
+quaternion conversions (fastorient.ros.pose_conversion), no master."""
 import math
 
 import numpy as np
 import pytest
 
-from fastorient.ros.sim_commands import (CommandRejected, check_motion, pinhole_matrices,
-                                         quaternion_to_rot, rot_to_quaternion)
+from fastorient.ros.pose_conversion import quaternion_to_rot, rot_to_quaternion
+from fastorient.ros.sim_commands import CommandRejected, check_motion, pinhole_matrices
 
 
 def test_reach_is_the_one_motion():

@@ -48,7 +48,7 @@ from fastorient.ros import supervisor_params
 from fastorient.ros.image_conversion import ImageRejected, image_to_rgb
 from fastorient.ros.node_params import Param, convert, finite, positive, read_params
 from fastorient.ros.param_conversion import field_names, params_from
-from fastorient.ros.sim_commands import quaternion_to_rot
+from fastorient.ros.pose_conversion import quaternion_to_rot
 
 UR_JOINTS = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
              "wrist_3_joint"]

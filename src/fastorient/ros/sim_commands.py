@@ -4,9 +4,7 @@
   (REACH with a fraction of the approach line) is carried out; the grasp itself moves through
   the robot interface (``joint_group_vel_controller/command``, ``gripper_controller/gripper_cmd``),
   so every other kind is refused with a message that says so;
-- :func:`pinhole_matrices` -- CameraInfo's K, D, R, P;
-- :func:`rot_to_quaternion`, :func:`quaternion_to_rot` -- tf numbers (the static
-  world -> base_link; grasp_supervisor_node uses them too).
+- :func:`pinhole_matrices` -- CameraInfo's K, D, R, P.
 
 The velocity and gripper commands are checked by the driver itself
 (:class:`fastorient.sim.driver.SimDriver`), as a real driver checks what it is sent.
@@ -43,38 +41,6 @@ def check_motion(kind, value) -> float:
     if not (math.isfinite(value) and 0.0 <= value <= 1.0):
         raise CommandRejected(f"REACH value is a fraction of the approach line in [0, 1], got {value!r}")
     return value
-
-
-def quaternion_to_rot(quat):
-    """3x3 rotation matrix of a unit quaternion (x, y, z, w)."""
-    x, y, z, w = (float(v) for v in quat)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-
-
-def rot_to_quaternion(rot):
-    """(x, y, z, w) of a 3x3 rotation matrix (Shepperd's method, w >= 0)."""
-    m = np.asarray(rot, dtype=float).reshape(3, 3)
-    tr = m[0, 0] + m[1, 1] + m[2, 2]
-    if tr > 0:
-        s = 2.0 * math.sqrt(tr + 1.0)
-        q = ((m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s)
-    else:
-        i = int(np.argmax([m[0, 0], m[1, 1], m[2, 2]]))
-        j, k = (i + 1) % 3, (i + 2) % 3
-        s = 2.0 * math.sqrt(max(1e-12, 1.0 + m[i, i] - m[j, j] - m[k, k]))
-        v = [0.0, 0.0, 0.0]
-        v[i] = 0.25 * s
-        v[j] = (m[j, i] + m[i, j]) / s
-        v[k] = (m[k, i] + m[i, k]) / s
-        q = (v[0], v[1], v[2], (m[k, j] - m[j, k]) / s)
-    q = np.array(q)
-    q /= np.linalg.norm(q)
-    if q[3] < 0:
-        q = -q
-    return tuple(float(x) for x in q)
 
 
 def pinhole_matrices(k):

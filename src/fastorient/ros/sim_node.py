@@ -81,7 +81,8 @@ from std_srvs.srv import Trigger, TriggerResponse
 
 from fastorient.ros.image_conversion import rgb_to_image
 from fastorient.ros.node_params import (Param, at_least_one, non_negative, positive, read_params)
-from fastorient.ros.sim_commands import CommandRejected, check_motion, pinhole_matrices, rot_to_quaternion
+from fastorient.ros.pose_conversion import rot_to_quaternion
+from fastorient.ros.sim_commands import CommandRejected, check_motion, pinhole_matrices
 from fastorient.srv import (GetGroundTruth, GetGroundTruthResponse, ResetScene, ResetSceneResponse,
                             SimMotion, SimMotionResponse, StepSim, StepSimResponse)
 
