@@ -87,9 +87,9 @@ class GraspStages:
 
     def _verify(self, obs, frame, t):
         cfg = self.config
-        rise = float("nan")
-        if obs.camera_position is not None and self._lift_from is not None:
-            rise = float(obs.camera_position[2]) - self._lift_from
+        if obs.camera_position is None:
+            return self._hold("verifying: waiting for the camera pose (tf)")
+        rise = float(obs.camera_position[2]) - self._lift_from
         self._info.lift_height = rise
         gap = obs.gripper_opening
         # The fingers keep squeezing after the stall: if the object slips out they close.
