@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Optional
 
 import cv2
-import numpy as np
 
 from fastorient import FastOrient, Params
 from fastorient.control.supervisor import GraspSupervisor, Stage, SupervisorConfig, WORK_STAGES

@@ -328,8 +328,4 @@ class GraspSupervisor(LookStages, GraspStages):
         return self._stop(reason or "succeeded")
 
 
-def _num(value):
-    return float(value) if value is not None else float("nan")
-
-
 __all__ = ["GraspSupervisor", "library_wrist_rule"]

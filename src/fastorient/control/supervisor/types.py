@@ -137,7 +137,6 @@ class Command:
         wrist_angle: ROTATE_WRIST target (rad).
         twist: TWIST camera twist (vx, vy, vz, wx, wy, wz), camera frame (ViSP: z forward,
             x right, y down), m/s and rad/s; zeros for any other kind.
-        distance: the travel of a Cartesian move (m), for messages and results.
         position: a Cartesian move's camera position (world, m).
         rotation: a Cartesian move's camera rotation (world-from-camera 3x3).
         speed: a Cartesian move's top linear speed (m/s).
@@ -149,7 +148,6 @@ class Command:
     seq: int = 0
     wrist_angle: float = float("nan")
     twist: np.ndarray = field(default_factory=lambda: np.zeros(6))
-    distance: float = 0.0
     position: Optional[np.ndarray] = None
     rotation: Optional[np.ndarray] = None
     speed: float = 0.0
