@@ -1,0 +1,63 @@
+<!-- Teleoperation with automatic wrist control on the simulated UR10: the user drives the camera
+     (joystick, keyboard or gaze), FastOrient runs on every wrist frame and auto_wrist_node turns
+     the wrist to the object in view; the grasp button (or a gaze dwell) starts the grasp
+     supervisor from where the camera is, on the object in view. Everything moves through the
+     robot interface (arm_bridge_node -> joint velocities), as on a real arm (bringup_ur.launch).
+       bringup_sim.launch     sim_node, robot_state_publisher, arm_bridge_node, fastorient_node
+                              (ns fastorient), servo_node, grasp_supervisor (action /grasp)
+       auto_wrist_node        (name auto_wrist) /fastorient/orientation + joint_states ->
+                              /wrist_command; /auto_wrist/state; toggled on /auto_wrist/enable
+       input:=joy             joy_node + teleop_node (ns teleop; pad layout $(arg joy_config))
+       input:=keyboard        teleop_node with the keyboard layout; run the keyboard in a terminal:
+                              rosrun fastorient keyboard_teleop joy:=/teleop/joy
+                              (or give keyboard_terminal:="xterm -e" to open one)
+       input:=gaze            gaze_node (Pupil Capture network API) + gaze_teleop_node
+     roslaunch fastorient bringup_teleop_sim.launch object:=banana background:=desk
+     roslaunch fastorient bringup_teleop_sim.launch input:=keyboard auto_wrist:=false -->
+<launch>
+  <arg name="input" default="joy" doc="joy, keyboard or gaze: who drives the camera"/>
+  <arg name="auto_wrist" default="true" doc="automatic wrist control at start (the toggle button/key switches it)"/>
+  <arg name="object" default="banana" doc="banana, orange, red_bottle, blue_mug, red_tool, pen, ..."/>
+  <arg name="background" default="beige" doc="beige, white, dark, desk, open_lab"/>
+  <arg name="approach" default="top" doc="top, lateral, angulated, variable: where the camera starts"/>
+  <arg name="yaw" default="" doc="[rad] object yaw; empty = drawn from the seed"/>
+  <arg name="seed" default="0" doc="places the object and the clutter"/>
+  <arg name="mode" default="improved" doc="FastOrient mode: improved or paper"/>
+  <arg name="gui" default="false" doc="PyBullet's own window"/>
+  <arg name="real_time_factor" default="1.0" doc="physics speed; 0 = as fast as possible"/>
+  <arg name="table_height" default="0.74" doc="[m] the table top's z in the world frame"/>
+  <arg name="grasp_timeout" default="60" doc="[s] whole-grasp limit"/>
+  <arg name="auto_wrist_config" default="$(find fastorient)/config/auto_wrist.yaml" doc="auto_wrist_node parameters"/>
+  <arg name="joy_device" default="" doc="input:=joy: /dev/input/eventN, jsN, a name substring, '' = first gamepad"/>
+  <arg name="joy_config" default="xbox" doc="input:=joy: pad layout, config/pads/NAME.yaml (xbox, ps4, ps3, f710)"/>
+  <arg name="keyboard_terminal" default="" doc="input:=keyboard: a launch-prefix that opens a terminal (e.g. 'xterm -e'); '' = run keyboard_teleop yourself"/>
+  <arg name="debug" default="false" doc="image_view windows on the wrist camera and FastOrient's overlay"/>
+
+  <include file="$(find fastorient)/launch_xml/bringup_sim.launch">
+    <arg name="object" value="$(arg object)"/>
+    <arg name="background" value="$(arg background)"/>
+    <arg name="approach" value="$(arg approach)"/>
+    <arg name="yaw" value="$(arg yaw)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="gui" value="$(arg gui)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="table_height" value="$(arg table_height)"/>
+    <arg name="grasp_timeout" value="$(arg grasp_timeout)"/>
+    <arg name="debug" value="$(arg debug)"/>
+  </include>
+
+  <node pkg="fastorient" type="auto_wrist_node" name="auto_wrist" output="screen">
+    <rosparam command="load" file="$(arg auto_wrist_config)"/>
+    <param name="enabled" value="$(arg auto_wrist)"/>
+    <param name="surface_z" value="$(arg table_height)" type="double"/>
+    <remap from="orientation" to="/fastorient/orientation"/>
+    <remap from="camera_info" to="/wrist_camera/camera_info"/>
+    <remap from="grasp_status" to="/grasp/status"/>
+  </node>
+
+  <include if="$(eval input == 'joy')" file="$(find fastorient)/launch_xml/teleop_joy.launch">
+    <arg name="ns" value="teleop"/>
+    <arg name="device" value="$(arg joy_device)"/>
+  </include>
+</launch>
