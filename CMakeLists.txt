@@ -30,11 +30,14 @@ catkin_package(CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs
 
 # ---------------------------------------------------------------------------------------------
 # The ViSP part: visual servoing with vpServo and image-moment features, exposed to Python as
-# the pybind11 module fastorient.control._visp_servo. It is written next to its Python face in
-# src/ (like `build_ext --inplace`), so that both the venv's editable install and the devel
-# space import it without sourcing anything extra.
+# the pybind11 module fastorient.control._visp_servo. It is written into the devel space (found
+# through fastorient/control/__init__.py's extend_path) and installed into the install space;
+# never into src/.
 # ---------------------------------------------------------------------------------------------
 find_package(VISP REQUIRED COMPONENTS visp_core visp_vs visp_visual_features)
+# pybind11 >= 2.13 (Debian 13) defaults to its FindPython mode, whose python_add_library is not
+# defined in a catkin package ("Unknown CMake command"); the classic mode works on 2.10 and 2.13.
+set(PYBIND11_FINDPYTHON OFF)
 find_package(pybind11 CONFIG REQUIRED)
 
 pybind11_add_module(_visp_servo src/visp_servo/visp_servo_module.cpp)
@@ -44,12 +47,13 @@ target_compile_definitions(_visp_servo PRIVATE ${VISP_DEFINITIONS})
 # std::optional in the binding's signatures
 target_compile_features(_visp_servo PRIVATE cxx_std_17)
 set_target_properties(_visp_servo PROPERTIES
-  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/src/fastorient/control)
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION}/control)
 
 # ---------------------------------------------------------------------------------------------
 # Entry points: catkin writes devel-space relays whose shebang is PYTHON_EXECUTABLE (the venv).
 # ---------------------------------------------------------------------------------------------
-file(GLOB FASTORIENT_NODE_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*_node ${PROJECT_SOURCE_DIR}/scripts/*_supervisor)
+file(GLOB FASTORIENT_NODE_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*_node ${PROJECT_SOURCE_DIR}/scripts/*_supervisor
+  ${PROJECT_SOURCE_DIR}/scripts/keyboard_teleop)
 catkin_install_python(PROGRAMS ${FASTORIENT_NODE_SCRIPTS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

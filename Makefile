@@ -62,7 +62,10 @@ venv: $(STAMPS)/venv
 $(STAMPS)/venv: $(STAMPS)/apt requirements.txt requirements-test.txt setup.py
 	@mkdir -p $(STAMPS)
 	@[ -x $(PY) ] || $(SYSPY) -m venv --system-site-packages $(VENV)
-	flock $(STAMPS)/venv.lock $(PY) -m pip install --disable-pip-version-check -q -r requirements.txt -r requirements-test.txt
+	@# pybullet has no wheel for Python 3.13: pip compiles it, and GCC 14 (Debian 13) makes an
+	@# incompatible pointer type an error in its numpy code; a warning is what it was before.
+	flock $(STAMPS)/venv.lock env CFLAGS="$${CFLAGS:-} -Wno-error=incompatible-pointer-types" \
+	  $(PY) -m pip install --disable-pip-version-check -q -r requirements.txt -r requirements-test.txt
 	flock $(STAMPS)/venv.lock $(PY) -m pip install --disable-pip-version-check -q --no-build-isolation --no-deps -e .
 	@touch $@
 

@@ -14,6 +14,15 @@ setup(
     package_dir={"": "src"},
     package_data={"fastorient": ["py.typed"]},
     python_requires=">=3.11",
+    # The library (fastorient.FastOrient, fastorient-image) needs only these; the simulator, the
+    # gamepad and the eye tracker are extras. catkin_python_setup() ignores them (package.xml
+    # declares the Debian packages), and `make setup` installs the pins of requirements.txt.
+    install_requires=["numpy>=1.24", "opencv-python-headless>=4.6"],
+    extras_require={
+        "sim": ["pybullet>=3.2.5"],
+        "joy": ["evdev>=1.6; sys_platform == 'linux'"],
+        "gaze": ["pyzmq>=25", "msgpack>=1.0"],
+    },
     entry_points={
         "console_scripts": [
             "fastorient-image = fastorient.cli.image:main",
