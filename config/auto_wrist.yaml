@@ -18,8 +18,8 @@ grasp_status_timeout: 2.0  # [s] the grasp action's status silent this long afte
 joint_tolerance: 0.1     # [s] a frame needs a wrist_3 sample this close to its stamp
 
 window: 5                # frames in the axial median (15 Hz camera: a third of a second)
-deadband: 0.0524         # [rad] (3 deg) start turning when the error exceeds this
-settle_band: 0.0175      # [rad] (1 deg) stop turning once within this
+deadband: 0.05236        # [rad] (3 deg) start turning when the error exceeds this
+settle_band: 0.01745     # [rad] (1 deg) stop turning once within this
 max_rate: 0.8            # [rad/s] the set-point's speed (the bridge caps wrist_3 at 1 rad/s)
 max_lead: 0.3            # [rad] the set-point stays within this of the measured wrist
 max_frame_age: 0.5       # [s] no FastOrient result for this long: hold still
