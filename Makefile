@@ -3,6 +3,7 @@
 #   make demo    the main job (runs `make setup` first)
 #   make test    unit tests and rostests (runs `make setup` first)
 #   make bench, make bench-ros, make evaluate, make holdout, make pictures: figures
+#   make check-install   a new catkin workspace with /usr/bin/python3, its install space run
 #
 # `make setup` is idempotent: Debian packages (apt, sudo when not root), the virtual
 # environment .venv/ (from /usr/bin/python3 with --system-site-packages), and a catkin build in
@@ -40,7 +41,7 @@ CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/* srv/* acti
 # devel space cannot answer for the system).
 SYSTEM_CONTROL_MSGS = $(shell env -i $(SYSPY) -c 'import control_msgs.msg' >/dev/null 2>&1 && echo yes)
 
-.PHONY: help setup apt venv build demo test test-unit test-ros bench bench-ros evaluate holdout pictures clean
+.PHONY: help setup apt venv build demo test check-install test-unit test-ros bench bench-ros evaluate holdout pictures clean
 
 help:
 	@sed -n 's/^#   //p' $(lastword $(MAKEFILE_LIST))
@@ -114,6 +115,12 @@ holdout: setup
 
 pictures: setup
 	$(IN_ROS) python -m fastorient.cli.pictures --out docs/images
+
+# The ROS developer's route (no .venv): the committed HEAD in a new workspace, built and installed
+# with Debian's python3 (needs python3-numpy and python3-opencv), fastorient.launch from install/.
+check-install: $(STAMPS)/apt
+	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-numpy python3-opencv
+	bash test/install_check.sh
 
 clean:
 	rm -rf $(WS) $(STAMPS) $(OUT)
