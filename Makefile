@@ -4,6 +4,7 @@
 #   make test    unit tests and rostests (runs `make setup` first)
 #   make bench, make bench-ros, make evaluate, make holdout, make pictures: figures
 #   make check-install   a new catkin workspace with /usr/bin/python3, its install space run
+#   make check-multi-machine   the two-computer recipe on two loopback addresses
 #
 # `make setup` is idempotent: Debian packages (apt, sudo when not root), the virtual
 # environment .venv/ (from /usr/bin/python3 with --system-site-packages), and a catkin build in
@@ -41,7 +42,7 @@ CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/* srv/* acti
 # devel space cannot answer for the system).
 SYSTEM_CONTROL_MSGS = $(shell env -i $(SYSPY) -c 'import control_msgs.msg' >/dev/null 2>&1 && echo yes)
 
-.PHONY: help setup apt venv build demo test check-install test-unit test-ros bench bench-ros evaluate holdout pictures clean
+.PHONY: help setup apt venv build demo test check-install check-multi-machine test-unit test-ros bench bench-ros evaluate holdout pictures clean
 
 help:
 	@sed -n 's/^#   //p' $(lastword $(MAKEFILE_LIST))
@@ -121,6 +122,9 @@ pictures: setup
 check-install: $(STAMPS)/apt
 	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-numpy python3-opencv
 	bash test/install_check.sh
+
+check-multi-machine: setup
+	bash test/multi_machine_check.sh
 
 clean:
 	rm -rf $(WS) $(STAMPS) $(OUT)
