@@ -1,44 +1,36 @@
-# teleop_node's private parameters: joystick -> camera motion and automatic grasps.
+# teleop_node's private parameters common to every pad: joystick/keyboard -> camera motion,
+# automatic-wrist toggle and grasps. The pad's LAYOUT (which axis and button does what, and the
+# message size) is in config/pads/<joy_config>.yaml, loaded after this file by
+# teleop_joy.launch (joy_config:=xbox|ps4|ps3|f710|keyboard).
 #
-# The user says WHERE the camera goes and WHEN to grasp; the wrist is never on the pad:
-# FastOrient measures the object and the grasp supervisor turns wrist_3 (automatic wrist control).
-#
-# Indices are those of sensor_msgs/Joy from fastorient's joy_node (= the ROS joy driver's
-# order on Linux). A typical Xbox-style pad (xpad; most USB/Bluetooth pads are similar):
-#
-#   axes    0 left stick  left(+)/right(-)     buttons 0 A        6 Back/Select
-#           1 left stick  up(+)/down(-)                1 B        7 Start
-#           2 left trigger  rest +1, pressed -1        2 X        8 Guide/Home
-#           3 right stick left(+)/right(-)             3 Y        9 left stick click
-#           4 right stick up(+)/down(-)                4 LB      10 right stick click
-#           5 right trigger rest +1, pressed -1        5 RB
-#           6 d-pad left(+)/right(-)   7 d-pad up(+)/down(-)
-#
-# A PlayStation pad (hid-sony / hid-playstation) numbers buttons 0 Cross, 1 Circle,
-# 2 Triangle, 3 Square, 4 L1, 5 R1, ... -- check yours with `rostopic echo joy`.
+# The user says WHERE the camera goes and WHEN to grasp; the wrist is automatic: auto_wrist_node
+# turns wrist_3 to the object in view (FastOrient on the wrist camera), the grasp supervisor
+# during a grasp. The pad's auto-wrist button toggles that; with it off, its two wrist buttons
+# turn the wrist about the optical axis.
 #
 # Camera frame (ViSP's, sim_node's camera_twist): x right, y down, z forward (optical axis).
-# joy's axes are + for left and up, hence the negative x/y scales.
+# Every pad file follows the joy driver's signs (axes + for left and up, forward = + on the
+# keyboard pad), hence the negative x/y scales.
 
-# Left stick = move in the image plane; right stick up/down = toward/away from the object.
-axis_linear: {x: 0, y: 1, z: 4}
 scale_linear: {x: -0.05, y: -0.05, z: 0.05}        # [m/s] at full deflection
 scale_linear_turbo: {x: -0.1, y: -0.1, z: 0.1}     # [m/s] while the turbo deadman is held
-
-enable_button: 4          # LB: deadman, hold to move; release = stop
-enable_turbo_button: 5    # RB: deadman with the turbo scales; -1 = none
-require_enable_button: true
-grasp_button: 0           # A: start the automatic grasp (rising edge)
-cancel_button: 1          # B: cancel the running grasp (rising edge)
+require_enable_button: true                         # no motion without the deadman
+scale_wrist: 0.5          # [rad/s] the wrist buttons (auto wrist off); arm_bridge caps at max_angular
+# auto_wrist (automatic wrist control at start, published latched on auto_wrist/enable; default
+# true) is set by teleop_joy.launch's auto_wrist argument.
 
 deadzone: 0.05            # stick dead band, on top of joy_node's own
-timeout: 0.5              # [s] no Joy for this long -> zero motion (joy_node autorepeats at 20 Hz)
+timeout: 0.12             # [s] no Joy for this long -> zero motion (joy_node and keyboard_teleop
+                          # repeat at 20 Hz, 0.05 s; one late message is ridden out)
+check_rate: 50.0          # [Hz] staleness checks: a silent pad stops within timeout + 1/check_rate = 0.14 s
 max_speed: 0.15           # [m/s] cap on the translation speed
 publish_rate: 20.0        # [Hz] how often an active command is repeated on camera_twist
 frame_id: wrist_camera_optical_frame   # camera_twist's frame (sim_node's ~camera_frame; "" also accepted)
 
 grasp_action: grasp       # fastorient/GraspAction server (grasp_supervisor), relative name
 grasp_timeout: 0.0        # [s] the goal's timeout; 0 = the supervisor's own
+grasp_view_timeout: 0.5   # [s] the grasp button needs FastOrient's newest result to be "found"
+                          # and at most this old (orientation topic); else "refused:nothing in view"
 
 # Gaze (only with use_gaze: true, e.g. `roslaunch fastorient teleop_joy.launch use_gaze:=true`):
 # a gaze point on the wrist-camera image moves the camera to centre it; dwelling grasps.

@@ -9,7 +9,7 @@
                               /wrist_command; /auto_wrist/state; toggled on /auto_wrist/enable
        input:=joy             joy_node + teleop_node (ns teleop; pad layout $(arg joy_config))
        input:=keyboard        teleop_node with the keyboard layout; run the keyboard in a terminal:
-                              rosrun fastorient keyboard_teleop joy:=/teleop/joy
+                              rosrun fastorient keyboard_teleop joy:=/teleop/joy auto_wrist/enable:=/auto_wrist/enable
                               (or give keyboard_terminal:="xterm -e" to open one)
        input:=gaze            gaze_node (Pupil Capture network API) + gaze_teleop_node
      roslaunch fastorient bringup_teleop_sim.launch object:=banana background:=desk
@@ -20,7 +20,7 @@
   <arg name="object" default="banana" doc="banana, orange, red_bottle, blue_mug, red_tool, pen, ..."/>
   <arg name="background" default="beige" doc="beige, white, dark, desk, open_lab"/>
   <arg name="approach" default="top" doc="top, lateral, angulated, variable: where the camera starts"/>
-  <arg name="yaw" default="" doc="[rad] object yaw; empty = drawn from the seed"/>
+  <arg name="yaw" default="seed" doc="[rad] object yaw; seed (or empty) = drawn from the seed"/>
   <arg name="seed" default="0" doc="places the object and the clutter"/>
   <arg name="mode" default="improved" doc="FastOrient mode: improved or paper"/>
   <arg name="gui" default="false" doc="PyBullet's own window"/>
@@ -28,9 +28,9 @@
   <arg name="table_height" default="0.74" doc="[m] the table top's z in the world frame"/>
   <arg name="grasp_timeout" default="60" doc="[s] whole-grasp limit"/>
   <arg name="auto_wrist_config" default="$(find fastorient)/config/auto_wrist.yaml" doc="auto_wrist_node parameters"/>
-  <arg name="joy_device" default="" doc="input:=joy: /dev/input/eventN, jsN, a name substring, '' = first gamepad"/>
+  <arg name="joy_device" default="first" doc="input:=joy: /dev/input/eventN, jsN, a name substring, first = the first gamepad"/>
   <arg name="joy_config" default="xbox" doc="input:=joy: pad layout, config/pads/NAME.yaml (xbox, ps4, ps3, f710)"/>
-  <arg name="keyboard_terminal" default="" doc="input:=keyboard: a launch-prefix that opens a terminal (e.g. 'xterm -e'); '' = run keyboard_teleop yourself"/>
+  <arg name="keyboard_terminal" default="none" doc="input:=keyboard: a launch-prefix that opens a terminal (e.g. 'xterm -e'); none = run keyboard_teleop yourself"/>
   <arg name="debug" default="false" doc="image_view windows on the wrist camera and FastOrient's overlay"/>
 
   <include file="$(find fastorient)/launch_xml/bringup_sim.launch">
@@ -56,8 +56,12 @@
     <remap from="grasp_status" to="/grasp/status"/>
   </node>
 
-  <include if="$(eval input == 'joy')" file="$(find fastorient)/launch_xml/teleop_joy.launch">
+  <!-- joystick or keyboard: the same teleop_node, with the pad's or the keyboard's layout -->
+  <include if="$(eval input in ('joy', 'keyboard'))" file="$(find fastorient)/launch_xml/teleop_joy.launch">
     <arg name="ns" value="teleop"/>
+    <arg name="joy_config" value="$(eval 'keyboard' if input == 'keyboard' else joy_config)"/>
     <arg name="device" value="$(arg joy_device)"/>
+    <arg name="auto_wrist" value="$(arg auto_wrist)"/>
+    <arg name="keyboard_terminal" value="$(arg keyboard_terminal)"/>
   </include>
 </launch>

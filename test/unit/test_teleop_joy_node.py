@@ -1,5 +1,6 @@
 """JoyNode's loop with a fake gamepad and no ROS master: initial state, coalescing, autorepeat,
-the all-zero message on unplug, staying alive and reconnecting."""
+the all-zero message on unplug, staying alive and reconnecting; joy's parameter names (``dev``,
+with ``device`` as an alias) and the warning about unknown private parameters."""
 import threading
 import time
 
@@ -35,21 +36,68 @@ def wait_for(pred, seconds=3.0):
     return pred()
 
 
+NS = "/teleop/joy_node"
+
+
 @pytest.fixture
-def node_env(monkeypatch):
+def params():
+    return {"~dev": "fake", "~deadzone": 0.1, "~autorepeat_rate": 20.0,
+            "~coalesce_interval": 0.001, "~retry_period": 0.05}
+
+
+@pytest.fixture
+def logs():
+    return {"loginfo": [], "logerr": [], "logwarn": []}
+
+
+@pytest.fixture
+def node_env(monkeypatch, params, logs):
     from fastorient.ros import joy_node
-    params = {"~device": "fake", "~deadzone": 0.1, "~autorepeat_rate": 20.0,
-              "~coalesce_interval": 0.001, "~retry_period": 0.05}
     stop = threading.Event()
     monkeypatch.setattr(rospy, "get_param", lambda name, default=None: params.get(name, default))
+    monkeypatch.setattr(rospy, "get_param_names",
+                        lambda: ["/rosdistro", "/teleop/teleop_node/enable_button"] +
+                        [NS + "/" + k[1:] for k in params])
+    monkeypatch.setattr(rospy, "get_name", lambda: NS)
     monkeypatch.setattr(rospy, "is_shutdown", stop.is_set)
     monkeypatch.setattr(rospy, "sleep", lambda s: time.sleep(s))
     monkeypatch.setattr(rospy, "Publisher", lambda *a, **k: FakePublisher())
-    for level in ("loginfo", "logerr", "logwarn"):
-        monkeypatch.setattr(rospy, level, lambda *a, **k: None)
+    for level in logs:
+        monkeypatch.setattr(rospy, level, lambda fmt, *a, _l=level, **k: logs[_l].append(fmt % a))
     rospy.rostime.set_rostime_initialized(True)
     yield joy_node, stop
     stop.set()
+
+
+def _reader():
+    return GamepadReader("unused", opener=lambda spec: FakePad())
+
+
+@pytest.mark.parametrize("given, device, which", [
+    ({"~dev": "/dev/input/js1"}, "/dev/input/js1", "~dev='/dev/input/js1'"),
+    ({"~device": "/dev/input/event3"}, "/dev/input/event3", "alias of joy's ~dev"),
+    ({"~dev": "Xbox", "~device": "/dev/input/event3"}, "Xbox", "wins over ~device"),
+    ({}, "", "first gamepad"),
+])
+def test_dev_is_joys_name_and_device_its_alias(node_env, params, logs, given, device, which):
+    joy_node, _ = node_env
+    params.pop("~dev")
+    params.update(given)
+    node = joy_node.JoyNode(reader=_reader())
+    assert node.device == device
+    assert any(which in line for line in logs["loginfo"]), logs["loginfo"]
+    assert logs["logwarn"] == []
+
+
+def test_unknown_private_parameters_are_warned_about(node_env, params, logs):
+    joy_node, _ = node_env
+    params.update({"~autorepeat": 20.0, "~sticky_buttons": True, "~dev/extra": 1})
+    joy_node.JoyNode(reader=_reader())
+    warned = " | ".join(logs["logwarn"])
+    assert "~autorepeat: not a joy_node parameter" in warned and "autorepeat_rate" in warned
+    assert "~sticky_buttons: a joy driver parameter this joy_node does not implement" in warned
+    assert "enable_button" not in warned and "rosdistro" not in warned and "dev/extra" not in warned
+    assert len(logs["logwarn"]) == 2
 
 
 def test_joy_node_publishes_reconnects_and_releases(node_env):

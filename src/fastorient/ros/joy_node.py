@@ -4,10 +4,12 @@ Debian's ROS 1 has no ``joy`` driver; this node reads the pad with the ``evdev``
 (:mod:`fastorient.teleop.gamepad`) and publishes ``joy`` (sensor_msgs/Joy) with joy's axis and
 button order and signs, so teleop_twist_joy-style configurations apply.
 
-Private parameters (joy's names where joy has them):
+Private parameters (the joy driver's names; ``retry_period`` is this node's own):
 
-- ``~device`` (str, ""): ``/dev/input/eventN``, ``/dev/input/jsN`` (resolved to its event node),
-  a substring of the device name, or "" for the first gamepad found;
+- ``~dev`` (str, ""): ``/dev/input/eventN``, ``/dev/input/jsN`` (resolved to its event node),
+  a substring of the device name, or "" for the first gamepad found. ``~device`` is accepted as
+  an alias (this node's older name); when both are set ``~dev`` wins, and the log says which
+  was used;
 - ``~deadzone`` (float, 0.05): joy's smooth deadzone, in [0, 1);
 - ``~autorepeat_rate`` (Hz, 20.0): republish the current state this often without events; 0 =
   only on change (joy's default). teleop_node treats a Joy stream silent for its ``~timeout`` as
@@ -15,6 +17,9 @@ Private parameters (joy's names where joy has them):
 - ``~coalesce_interval`` (s, 0.001): axis events this close together go out in one message;
   button events are published at once;
 - ``~retry_period`` (s, 1.0): how often a missing or lost device is looked for again.
+
+Any other private parameter is reported at start-up (a warning naming it: a typo, or one of
+joy's options this node does not have, such as ``~sticky_buttons``) and otherwise ignored.
 
 A device that is absent at start or unplugged later is logged with the reason (missing,
 permission, not a joystick, evdev not installed), one all-zero Joy is published so that every
@@ -35,9 +40,10 @@ def _unit_interval(value):
         raise ValueError("must be in [0, 1)")
 
 
-#: Private parameters (the joy driver's names).
+#: Private parameters (the joy driver's names, but retry_period).
 PARAMS = {
-    "device": Param("", str, doc="/dev/input/eventN, /dev/input/jsN, a device-name substring; '' = first gamepad"),
+    "dev": Param(None, str, doc="/dev/input/eventN, /dev/input/jsN, a device-name substring; '' = first gamepad"),
+    "device": Param(None, str, doc="alias of ~dev (this node's older name); ~dev wins"),
     "deadzone": Param(0.05, float, _unit_interval, "axis values within this of 0 read 0"),
     "autorepeat_rate": Param(20.0, float, non_negative, "[Hz] republish the last state; 0 = only on change"),
     "coalesce_interval": Param(0.001, float, non_negative, "[s] events this close together make one Joy"),
@@ -45,24 +51,66 @@ PARAMS = {
 }
 
 
+#: joy's parameters that this node does not implement (named in the warning as such).
+JOY_UNSUPPORTED = ("dev_ff", "dev_name", "default_trig_val", "sticky_buttons")
+
+
+def unknown_params(names, namespace):
+    """The private parameters under ``namespace`` (the node's, ending in "/") that are not PARAMS.
+
+    Args:
+        names: every parameter name on the server (``rospy.get_param_names()``).
+        namespace: the node's private namespace, e.g. ``/teleop/joy_node/``.
+
+    Returns:
+        Sorted ``(name, why)`` pairs, ``name`` relative to the namespace.
+    """
+    out = []
+    for full in names:
+        if not full.startswith(namespace):
+            continue
+        name = full[len(namespace):]
+        top = name.split("/", 1)[0]
+        if top in PARAMS:
+            continue
+        why = ("a joy driver parameter this joy_node does not implement" if top in JOY_UNSUPPORTED
+               else f"not a joy_node parameter (known: {', '.join(PARAMS)})")
+        out.append((name, why))
+    return sorted(out)
+
+
+def choose_device(dev, device):
+    """The device spec from ``~dev`` and its alias ``~device`` (None = not set): (spec, which)."""
+    if dev is not None and device is not None and dev != device:
+        return dev, f"~dev={dev!r} (wins over ~device={device!r})"
+    if dev is not None:
+        return dev, f"~dev={dev!r}"
+    if device is not None:
+        return device, f"~device={device!r} (alias of joy's ~dev)"
+    return "", "default (first gamepad)"
+
+
 class JoyNode:
     """Reads the private parameters, then :meth:`run` publishes until shutdown.
 
     Args:
         reader: a :class:`GamepadReader` (tests pass one with a fake device); default: evdev
-            on ``~device``.
+            on ``~dev``.
 
     Raises:
         ValueError: a parameter is out of range (the message names it).
     """
 
     def __init__(self, reader=None):
+        for name, why in unknown_params(rospy.get_param_names(), rospy.get_name() + "/"):
+            rospy.logwarn("joy_node: ignoring ~%s: %s", name, why)
         cfg = read_params(PARAMS, rospy.get_param)
-        self.device, self.deadzone = cfg["device"], cfg["deadzone"]
+        self.device, which = choose_device(cfg["dev"], cfg["device"])
+        self.deadzone = cfg["deadzone"]
         self.autorepeat_rate, self.coalesce_interval = cfg["autorepeat_rate"], cfg["coalesce_interval"]
         self.retry_period = cfg["retry_period"]
-        rospy.loginfo("joy_node: device=%r deadzone=%.3f autorepeat_rate=%.1f Hz "
-                      "coalesce_interval=%.3f s retry_period=%.1f s", self.device or "(first gamepad)",
+        rospy.loginfo("joy_node: device %s deadzone=%.3f autorepeat_rate=%.1f Hz "
+                      "coalesce_interval=%.3f s retry_period=%.1f s", which,
                       self.deadzone, self.autorepeat_rate, self.coalesce_interval, self.retry_period)
         self.reader = reader or GamepadReader(self.device)
         self.pub = rospy.Publisher("joy", Joy, queue_size=10)
