@@ -15,7 +15,13 @@ The format is the one ``camera_calibration`` writes and ``camera_calibration_par
 key) and returns a plain :class:`Calibration`; :func:`to_camera_info` turns it into a message
 for a given frame size, scaling the intrinsics when the frames are not the calibrated size.
 ``camera_info_url`` strings (``file:///...``, ``package://pkg/...`` or a bare path) are resolved
-by :func:`resolve_url`.
+by :func:`resolve_url`, after camera_info_manager's substitutions (:func:`expand_url`:
+``${NAME}`` = the camera's name, ``${ROS_HOME}`` = ``$ROS_HOME`` or ``~/.ros``; an empty URL is
+camera_info_manager's default ``file://${ROS_HOME}/camera_info/${NAME}.yaml``).
+:func:`save_calibration` writes the same format (``set_camera_info``, so that
+``cameracalibrator.py`` can commit a calibration), and :func:`uncalibrated` is the CameraInfo
+camera_info_manager publishes without a calibration (all-zero matrices: consumers that need
+intrinsics refuse it and say so).
 """
 import math
 import os
@@ -49,6 +55,29 @@ _MATRICES = {  # key -> (rows, cols); None = any
     "rectification_matrix": (3, 3),
     "projection_matrix": (3, 4),
 }
+
+
+DEFAULT_URL = "file://${ROS_HOME}/camera_info/${NAME}.yaml"
+
+
+def ros_home():
+    """``$ROS_HOME``, else ``~/.ros`` (as roslib and camera_info_manager resolve it)."""
+    return os.environ.get("ROS_HOME") or os.path.join(os.path.expanduser("~"), ".ros")
+
+
+def expand_url(url, camera_name):
+    """camera_info_manager's substitutions: ``${NAME}``, ``${ROS_HOME}``; "" = :data:`DEFAULT_URL`.
+
+    Raises:
+        CalibrationError: another ``${...}`` variable, or ``${NAME}`` with an empty camera name.
+    """
+    url = url or DEFAULT_URL
+    if "${NAME}" in url and not camera_name:
+        raise CalibrationError(f"camera_info_url {url!r} uses ${{NAME}} but the camera has no name")
+    out = url.replace("${NAME}", camera_name).replace("${ROS_HOME}", ros_home())
+    if "${" in out:
+        raise CalibrationError(f"camera_info_url {url!r}: only ${{NAME}} and ${{ROS_HOME}} are substituted")
+    return out
 
 
 def resolve_url(url):
@@ -184,3 +213,68 @@ def to_camera_info(calib, header=None, width=None, height=None):
     msg.distortion_model = calib.distortion_model
     msg.D, msg.K, msg.R, msg.P = list(calib.D), K, list(calib.R), P
     return msg
+
+
+def uncalibrated(width, height, camera_name=""):
+    """A Calibration with all-zero matrices: camera_info_manager's "not calibrated" CameraInfo."""
+    return Calibration(width=int(width), height=int(height), camera_name=camera_name, K=[0.0] * 9,
+                       D=[], R=[0.0] * 9, P=[0.0] * 12, distortion_model="", path="")
+
+
+def is_calibrated(calib):
+    """True when the calibration has positive focal lengths."""
+    return calib.K[0] > 0 and calib.K[4] > 0
+
+
+def calibration_from_camera_info(msg, camera_name):
+    """A Calibration from a sensor_msgs/CameraInfo (what set_camera_info receives).
+
+    Raises:
+        CalibrationError: wrong matrix sizes, non-finite numbers or a non-positive size.
+    """
+    width, height = int(msg.width), int(msg.height)
+    if width <= 0 or height <= 0:
+        raise CalibrationError(f"CameraInfo image size {width}x{height} is not positive")
+    fields = {"K": (list(msg.K), 9), "R": (list(msg.R), 9), "P": (list(msg.P), 12)}
+    for name, (values, n) in fields.items():
+        if len(values) != n or not all(math.isfinite(float(v)) for v in values):
+            raise CalibrationError(f"CameraInfo {name} must be {n} finite numbers")
+    D = [float(v) for v in msg.D]
+    if not all(math.isfinite(v) for v in D):
+        raise CalibrationError("CameraInfo D must be finite numbers")
+    if fields["K"][0][0] <= 0 or fields["K"][0][4] <= 0:
+        raise CalibrationError("CameraInfo K has non-positive focal lengths")
+    return Calibration(width=width, height=height, camera_name=camera_name,
+                       K=[float(v) for v in msg.K], D=D, R=[float(v) for v in msg.R],
+                       P=[float(v) for v in msg.P], distortion_model=msg.distortion_model or "plumb_bob")
+
+
+def save_calibration(url, calib):
+    """Write ``calib`` as a camera-calibration YAML at ``url`` (file://, package:// or a path).
+
+    The folder is created if needed; the file is replaced atomically (written beside, then renamed).
+
+    Returns:
+        The path written.
+
+    Raises:
+        CalibrationError: the URL cannot be resolved or the file cannot be written.
+    """
+    path = resolve_url(url)
+    doc = {
+        "image_width": calib.width, "image_height": calib.height, "camera_name": calib.camera_name,
+        "camera_matrix": {"rows": 3, "cols": 3, "data": list(calib.K)},
+        "distortion_model": calib.distortion_model,
+        "distortion_coefficients": {"rows": 1, "cols": len(calib.D), "data": list(calib.D)},
+        "rectification_matrix": {"rows": 3, "cols": 3, "data": list(calib.R)},
+        "projection_matrix": {"rows": 3, "cols": 4, "data": list(calib.P)},
+    }
+    tmp = f"{path}.tmp{os.getpid()}"
+    try:
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        with open(tmp, "w", encoding="utf-8") as fh:
+            yaml.safe_dump(doc, fh, default_flow_style=None, sort_keys=False)
+        os.replace(tmp, path)
+    except OSError as err:
+        raise CalibrationError(f"cannot write calibration file {path}: {err.strerror}") from err
+    return path
