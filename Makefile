@@ -4,6 +4,7 @@
 #   make test    unit tests and rostests (runs `make setup` first)
 #   make bench, make bench-ros, make evaluate, make holdout, make pictures: figures
 #   make bench-teleop   a scripted user, automatic wrist control on vs off (50 seeded scenes)
+#   make bench-gaze   gaze teleoperation: 50 seeded scenes of 2-3 objects, the simulated user looks at one
 #   make check-install   a new catkin workspace with /usr/bin/python3, its install space run
 #   make check-multi-machine   the two-computer recipe on two loopback addresses
 #
@@ -43,7 +44,7 @@ CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/* srv/* acti
 # devel space cannot answer for the system).
 SYSTEM_CONTROL_MSGS = $(shell env -i $(SYSPY) -c 'import control_msgs.msg' >/dev/null 2>&1 && echo yes)
 
-.PHONY: help setup apt venv build demo test check-install check-multi-machine test-unit test-ros bench bench-ros bench-teleop evaluate holdout pictures clean
+.PHONY: help setup apt venv build demo test check-install check-multi-machine test-unit test-ros bench bench-ros bench-teleop bench-gaze evaluate holdout pictures clean
 
 help:
 	@sed -n 's/^#   //p' $(lastword $(MAKEFILE_LIST))
@@ -109,6 +110,10 @@ bench-ros: setup
 # Scripted users on the simulator without ROS, automatic wrist control on and off (~10 min on 2 cores).
 bench-teleop: setup
 	$(IN_ROS) python bench/bench_teleop.py --n 50 --jobs 2 --out $(OUT)/bench_teleop
+
+# Gaze teleoperation in lock-step without ROS: Pupil's network API over loopback, fixations, reach, grasp.
+bench-gaze: setup
+	$(IN_ROS) python bench/bench_gaze.py --trials 50 --out $(OUT)/bench_gaze.json
 
 # The paper's simulated evaluation: 5 objects x 5 backgrounds x 3 approaches, both modes.
 evaluate: setup

@@ -31,6 +31,15 @@ sim_node:
   # world_frame: world
   # object_frame: target_object  # the target's true pose (scoring only)
   # service_timeout: 60.0     # [s, wall] a service waits this long for the simulation thread
+  # More objects and the simulated gaze user (fastorient.ros.sim_gaze_user, config/gaze.yaml):
+  # extra_objects: ""         # "name x y [yaw]; ..." (world m, rad), spawned after every reset;
+  #                           #   true poses on tf world -> extra_object_<i> (scoring only)
+  # gaze_user: false          # the simulated gaze user: surface markers, head camera at the
+  #                           #   seat, and a Pupil Capture stand-in serving its gaze
+  # gaze_user_port: 50020     # Pupil Remote port of the stand-in (gaze_node's ~pupil_remote)
+  # gaze_user_surface: table  # the surface name it publishes (gaze_node's ~surface_name)
+  # gaze_user_seed: 0         # the user's noise, blinks, calibration offset (plus the scene seed)
+  # gaze_user_intent: object 0  # what the user looks at first; then topic gaze_user/intent
 
 grasp_supervisor:
   # The grasp through the robot interface only (camera_twist and wrist_command to

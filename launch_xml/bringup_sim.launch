@@ -18,7 +18,7 @@
   <arg name="object" default="banana" doc="banana, orange, red_bottle, blue_mug, red_tool, pen, ..."/>
   <arg name="background" default="beige" doc="beige, white, dark, desk, open_lab"/>
   <arg name="approach" default="top" doc="top, lateral, angulated, variable: where the camera starts (35 cm out)"/>
-  <arg name="yaw" default="" doc="[rad] object yaw; empty = drawn from the seed"/>
+  <arg name="yaw" default="seed" doc="[rad] object yaw; seed (or empty) = drawn from the seed"/>
   <arg name="seed" default="0" doc="places the object and the clutter"/>
   <arg name="gui" default="false" doc="PyBullet's own window (TinyRenderer for the camera)"/>
   <arg name="real_time_factor" default="1.0" doc="physics speed; 0 = as fast as possible"/>
@@ -32,8 +32,11 @@
   <arg name="bridge_config" default="$(find fastorient)/config/arm_bridge.yaml" doc="arm_bridge_node parameters"/>
   <arg name="grasp_timeout" default="60" doc="[s] whole-grasp limit"/>
   <arg name="teleop" default="false" doc="also start joystick teleoperation (teleop_joy.launch)"/>
-  <arg name="joy_device" default="" doc="with teleop: /dev/input/eventN, jsN, a name substring, '' = first gamepad"/>
+  <arg name="joy_device" default="first" doc="with teleop: /dev/input/eventN, jsN, a name substring, first (or empty) = the first gamepad"/>
   <arg name="debug" default="false" doc="image_view windows on the wrist camera and FastOrient's overlay"/>
+  <arg name="extra_objects" default="none" doc="more objects on the table: 'name x y [yaw]; ...' (world m, rad), tf extra_object_N; none (or empty) = only the target"/>
+  <arg name="gaze_user" default="false" doc="the simulated gaze user: surface markers, head camera, a Pupil Capture stand-in"/>
+  <arg name="gaze_user_port" default="50020" doc="with gaze_user: Pupil Remote port of the stand-in"/>
 
   <rosparam command="load" file="$(arg sim_config)"/>
   <param name="robot_description" textfile="$(find fastorient)/urdf/ur10_gripper.urdf"/>
@@ -42,12 +45,15 @@
     <param name="object" value="$(arg object)"/>
     <param name="background" value="$(arg background)"/>
     <param name="approach" value="$(arg approach)"/>
-    <param name="yaw" value="$(arg yaw)"/>
+    <param name="yaw" value="$(eval '' if yaw in ('', 'seed') else yaw)" type="str"/>
     <param name="seed" value="$(arg seed)" type="int"/>
     <param name="gui" value="$(arg gui)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)" type="double"/>
     <param name="camera_rate" value="$(arg camera_rate)" type="double"/>
     <param name="evaluation_services" value="$(arg evaluation_services)"/>
+    <param name="extra_objects" value="$(eval '' if extra_objects in ('', 'none') else extra_objects)" type="str"/>
+    <param name="gaze_user" value="$(arg gaze_user)"/>
+    <param name="gaze_user_port" value="$(arg gaze_user_port)" type="int"/>
   </node>
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">

@@ -31,7 +31,7 @@
   <arg name="bridge_config" default="$(find fastorient)/config/arm_bridge.yaml" doc="arm_bridge_node parameters"/>
   <arg name="grasp_timeout" default="60" doc="[s] whole-grasp limit"/>
   <arg name="teleop" default="false" doc="also start joystick teleoperation (teleop_joy.launch)"/>
-  <arg name="joy_device" default="" doc="with teleop: /dev/input/eventN, jsN, a name substring, '' = first gamepad"/>
+  <arg name="joy_device" default="first" doc="with teleop: /dev/input/eventN, jsN, a name substring, first (or empty) = the first gamepad"/>
 
   <group if="$(arg load_description)">
     <param name="robot_description" textfile="$(arg description_file)"/>

@@ -23,6 +23,14 @@ def test_every_arg_has_a_doc(path):
     assert undocumented == [], f"{os.path.basename(path)}: args without a doc: {undocumented}"
 
 
+@pytest.mark.parametrize("path", LAUNCH, ids=os.path.basename)
+def test_no_arg_defaults_to_an_empty_string(path):
+    # `roslaunch --ros-args` lists an arg whose default is "" under "Required Arguments".
+    empty = [a.get("name") for a in ET.parse(path).getroot().iter("arg")
+             if a.get("default") is not None and a.get("default").strip() == ""]
+    assert empty == [], f"{os.path.basename(path)}: args whose default is '': {empty} (use a word such as none)"
+
+
 @pytest.mark.skipif(not os.path.exists(CHECK) or "ROS_PACKAGE_PATH" not in os.environ,
                     reason="roslaunch-check or the sourced devel space missing (make test has both)")
 @pytest.mark.parametrize("path", LAUNCH, ids=os.path.basename)

@@ -35,7 +35,9 @@ Publishes
     wrist_camera/camera_info  sensor_msgs/CameraInfo, K from the sim's projection matrix
     tf                        world -> base_link (static: the simulated base pose) and
                               world -> target_object (the object's true pose, at ~state_rate;
-                              for scoring and tests only). The arm's own frames (base_link ->
+                              for scoring and tests only; ``extra_object_<i>`` likewise for
+                              ~extra_objects, see fastorient.ros.sim_gaze_user, which also
+                              runs the simulated gaze user). The arm's own frames (base_link ->
                               ... -> wrist_camera_optical_frame) come from robot_state_publisher
                               with the URDF, as on the real arm.
     /clock                    rosgraph_msgs/Clock, when ~publish_clock (always in lock-step)
@@ -102,6 +104,16 @@ def _renderer(value):
         raise ValueError("must be auto, tiny or egl")
 
 
+def _extra_objects(value):
+    from fastorient.sim.gaze_scene import parse_extra_objects
+    parse_extra_objects(value)
+
+
+def _intent(value):
+    from fastorient.ros.sim_gaze_user import parse_intent
+    parse_intent(value)
+
+
 #: Private parameters, their defaults and checks (logged at start-up; config/sim.yaml lists them).
 PARAMS = {
     "object": Param("banana", str, doc="the target object"),
@@ -129,6 +141,15 @@ PARAMS = {
     "world_frame": Param("world", str, doc="the world frame"),
     "object_frame": Param("target_object", str, doc="the target's true pose (scoring only)"),
     "service_timeout": Param(60.0, float, positive, "[s, wall] a call waits this long for the simulation"),
+    # more objects and the simulated gaze user: fastorient.ros.sim_gaze_user
+    "extra_objects": Param("", str, _extra_objects, 'more objects: "name x y [yaw]; ..." (world m, rad); '
+                                                   "their true poses on tf extra_object_<i>"),
+    "gaze_user": Param(False, bool, doc="the simulated gaze user: surface markers, head camera, "
+                                        "a Pupil Capture stand-in"),
+    "gaze_user_port": Param(50020, int, positive, "Pupil Remote port of the gaze user's stand-in"),
+    "gaze_user_surface": Param("table", str, doc="the surface name the stand-in publishes"),
+    "gaze_user_seed": Param(0, int, non_negative, "the user's noise, blinks, offset (plus the scene seed)"),
+    "gaze_user_intent": Param("object 0", str, _intent, "what the user looks at first (gaze_user/intent)"),
 }
 
 #: The evaluation's services (none with ~evaluation_services false).
@@ -179,6 +200,10 @@ class SimNode:
                             "gripper_timeout": cfg["gripper_timeout"]})
         self.runner.claim()  # this thread runs the simulation: callbacks queue their work for it
         self.world = self.runner.world
+        self.gaze_extras = None
+        if cfg["extra_objects"] or cfg["gaze_user"]:
+            from fastorient.ros.sim_gaze_user import SimGazeExtras
+            self.gaze_extras = SimGazeExtras(self.runner, cfg)   # hooks every scene reset
         yaw = None if cfg["yaw"] == "" else float(cfg["yaw"])
         self.runner.reset_scene(cfg["object"], cfg["background"], cfg["approach"], yaw, cfg["seed"])
         rospy.loginfo("sim_node: renderer %s, %s", self.world.renderer, self.runner.scene_text())
@@ -195,6 +220,8 @@ class SimNode:
         self.runner.on_camera = self._publish_camera
         self.runner.camera_wanted = lambda: (self.image_pub.get_num_connections() > 0
                                              or self.info_pub.get_num_connections() > 0)
+        if self.gaze_extras is not None:
+            self.gaze_extras.connect(self)
 
         rospy.Subscriber("joint_group_vel_controller/command", Float64MultiArray, self._on_velocity,
                          queue_size=1, tcp_nodelay=True)

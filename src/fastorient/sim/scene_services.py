@@ -18,6 +18,9 @@ class Stopped(Exception):
 class SceneServices:
     """reset_scene, ground_truth, hide_object, stop, reach (needs SimRunner's world, driver, call)."""
 
+    #: ``f(spec)`` run on the simulation thread right after every scene reset (quiet: no hooks).
+    after_reset = None
+
     def reset_scene(self, object: str = "", background: str = "", approach: str = "",
                     yaw: Optional[float] = None, seed: int = 0):
         """Build a new scene (ends a running motion first); empty names take the defaults.
@@ -36,6 +39,8 @@ class SceneServices:
         quiet, self._quiet = self._quiet, True
         try:
             spec = self.world.reset(obj, background, approach, yaw=yaw, seed=seed)
+            if self.after_reset is not None:   # e.g. sim_node's extra objects and gaze user
+                self.after_reset(spec)
         finally:
             self._quiet = quiet
         self.driver.reset()
