@@ -5,6 +5,7 @@
 #   make bench, make bench-ros, make evaluate, make holdout, make pictures: figures
 #   make bench-teleop   a scripted user, automatic wrist control on vs off (50 seeded scenes)
 #   make bench-gaze   gaze teleoperation: 50 seeded scenes of 2-3 objects, the simulated user looks at one
+#   make fuzz    10,000 malformed and adversarial images through a running fastorient_node
 #   make check-install   a new catkin workspace with /usr/bin/python3, its install space run
 #   make check-multi-machine   the two-computer recipe on two loopback addresses
 #
@@ -44,7 +45,7 @@ CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/* srv/* acti
 # devel space cannot answer for the system).
 SYSTEM_CONTROL_MSGS = $(shell env -i $(SYSPY) -c 'import control_msgs.msg' >/dev/null 2>&1 && echo yes)
 
-.PHONY: help setup apt venv build demo test check-install check-multi-machine test-unit test-ros bench bench-ros bench-teleop bench-gaze evaluate holdout pictures clean
+.PHONY: help setup apt venv build demo test check-install check-multi-machine test-unit test-ros bench bench-ros bench-teleop bench-gaze evaluate holdout pictures fuzz clean
 
 help:
 	@sed -n 's/^#   //p' $(lastword $(MAKEFILE_LIST))
@@ -115,9 +116,14 @@ bench-teleop: setup
 bench-gaze: setup
 	$(IN_ROS) python bench/bench_gaze.py --trials 50 --out $(OUT)/bench_gaze.json
 
-# The paper's simulated evaluation: 5 objects x 5 backgrounds x 3 approaches, both modes.
+# The paper's evaluation, simulated: 6 setups x 26 objects x 10 reaches and the 750-grasp test,
+# both modes, all cores (resumes after a kill; --quick for a few minutes' subset).
 evaluate: setup
-	$(IN_ROS) python -m fastorient.cli.evaluate --compare --repeatability --out $(OUT)/evaluate
+	$(IN_ROS) fastorient-evaluate --out $(OUT)/evaluate
+
+# Crashes, found=true on garbage and the node's memory under malformed input (issue 13).
+fuzz: setup
+	$(IN_ROS) python bench/fuzz_node.py
 
 # FastOrient on generated scenes it was not tuned on (other shapes, textured floors, 60 deg views).
 holdout: setup

@@ -22,11 +22,14 @@ setup(
         "sim": ["pybullet>=3.2.5"],
         "joy": ["evdev>=1.6; sys_platform == 'linux'"],
         "gaze": ["pyzmq>=25", "msgpack>=1.0"],
+        "eval": ["matplotlib>=3.7", "tqdm>=4.60"],
+        "ray": ["ray>=2.9"],
     },
     entry_points={
         "console_scripts": [
             "fastorient-image = fastorient.cli.image:main",
             "fastorient-demo = fastorient.cli.demo:main",
+            "fastorient-evaluate = fastorient.cli.evaluate:main",
         ],
     },
 )

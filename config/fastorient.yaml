@@ -33,6 +33,7 @@
 
 # --- the node ---
 # max_age: 0.5                 # [s] frames older than this on arrival are dropped (counted)
+# max_future: 0.1              # [s] frames stamped further ahead of the node's clock are dropped (counted; start-up only)
 # max_pixels: 8294400          # larger images (width * height) are rejected; 3840x2160
 # estimate_timeout: 5.0        # [s] the estimate service's timeout when the request says 0
 # buff_size: 16777216          # [bytes] subscriber receive buffer (start-up only)

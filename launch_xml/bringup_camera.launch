@@ -13,6 +13,9 @@
   <arg name="mode" default="improved" doc="FastOrient mode: improved or paper"/>
   <arg name="config" default="$(find fastorient)/config/fastorient.yaml" doc="fastorient_node parameters (YAML)"/>
   <arg name="debug_view" default="false" doc="show debug_image with image_view"/>
+  <arg name="camera_respawn" default="true" doc="restart camera_node if it dies"/>
+  <arg name="fastorient_respawn" default="true" doc="restart fastorient_node if it dies"/>
+  <arg name="respawn_delay" default="1.0" doc="[s] wait before restarting a node"/>
 
   <group ns="$(arg ns)">
     <include file="$(find fastorient)/launch_xml/camera.launch">
@@ -21,9 +24,12 @@
       <arg name="calibration_file" value="$(arg calibration_file)"/>
       <arg name="rate" value="$(arg rate)"/>
       <arg name="fps" value="$(arg fps)"/>
+      <arg name="respawn" value="$(arg camera_respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     </include>
 
-    <node pkg="fastorient" type="fastorient_node" name="fastorient_node" output="screen">
+    <node pkg="fastorient" type="fastorient_node" name="fastorient_node" output="screen"
+          respawn="$(arg fastorient_respawn)" respawn_delay="$(arg respawn_delay)">
       <rosparam command="load" file="$(arg config)"/>
       <param name="mode" value="$(arg mode)"/>
       <remap from="image_raw" to="camera/image_raw"/>

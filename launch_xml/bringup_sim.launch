@@ -34,6 +34,15 @@
   <arg name="teleop" default="false" doc="also start joystick teleoperation (teleop_joy.launch)"/>
   <arg name="joy_device" default="first" doc="with teleop: /dev/input/eventN, jsN, a name substring, first (or empty) = the first gamepad"/>
   <arg name="debug" default="false" doc="image_view windows on the wrist camera and FastOrient's overlay"/>
+  <arg name="sim_required" default="true"
+       doc="stop every node when sim_node dies (a running grasp ends aborted first); false: the others stay up and a running grasp aborts, camera stale"/>
+  <arg name="fastorient_respawn" default="true" doc="restart fastorient_node if it dies"/>
+  <arg name="servo_respawn" default="true" doc="restart servo_node if it dies (it comes back disabled)"/>
+  <arg name="supervisor_respawn" default="true"
+       doc="restart grasp_supervisor if it dies (it comes back idle; a goal it was running is lost, and arm_bridge_node's watchdog has stopped the arm)"/>
+  <arg name="respawn_delay" default="1.0" doc="[s] wait before restarting a node"/>
+  <arg name="supervisor_image" default="wrist_camera/image_raw"
+       doc="the image topic grasp_supervisor reads (the wrist camera's; a relay, a rectifier or a test in between)"/>
   <arg name="extra_objects" default="none" doc="more objects on the table: 'name x y [yaw]; ...' (world m, rad), tf extra_object_N; none (or empty) = only the target"/>
   <arg name="gaze_user" default="false" doc="the simulated gaze user: surface markers, head camera, a Pupil Capture stand-in"/>
   <arg name="gaze_user_port" default="50020" doc="with gaze_user: Pupil Remote port of the stand-in"/>
@@ -41,7 +50,7 @@
   <rosparam command="load" file="$(arg sim_config)"/>
   <param name="robot_description" textfile="$(find fastorient)/urdf/ur10_gripper.urdf"/>
 
-  <node pkg="fastorient" type="sim_node" name="sim_node" output="screen" required="true">
+  <node pkg="fastorient" type="sim_node" name="sim_node" output="screen" required="$(arg sim_required)">
     <param name="object" value="$(arg object)"/>
     <param name="background" value="$(arg background)"/>
     <param name="approach" value="$(arg approach)"/>
@@ -69,20 +78,25 @@
     <arg name="image" value="/wrist_camera/image_raw"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="config" value="$(arg config)"/>
+    <arg name="respawn" value="$(arg fastorient_respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
   </include>
 
-  <node pkg="fastorient" type="servo_node" name="servo_node" output="screen">
+  <node pkg="fastorient" type="servo_node" name="servo_node" output="screen"
+        respawn="$(arg servo_respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(arg config)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="enabled" value="false"/>
   </node>
 
-  <node pkg="fastorient" type="grasp_supervisor" name="grasp_supervisor" output="screen">
+  <node pkg="fastorient" type="grasp_supervisor" name="grasp_supervisor" output="screen"
+        respawn="$(arg supervisor_respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(arg config)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="timeout" value="$(arg grasp_timeout)" type="double"/>
     <param name="surface_z" value="$(arg table_height)" type="double"/>
     <param name="servo_enable_service" value="servo_node/enable"/>
+    <remap from="wrist_camera/image_raw" to="$(arg supervisor_image)"/>
   </node>
 
   <include if="$(arg teleop)" file="$(find fastorient)/launch_xml/teleop_joy.launch">

@@ -32,6 +32,11 @@
   <arg name="grasp_timeout" default="60" doc="[s] whole-grasp limit"/>
   <arg name="teleop" default="false" doc="also start joystick teleoperation (teleop_joy.launch)"/>
   <arg name="joy_device" default="first" doc="with teleop: /dev/input/eventN, jsN, a name substring, first (or empty) = the first gamepad"/>
+  <arg name="camera_respawn" default="true" doc="restart camera_node if it dies"/>
+  <arg name="fastorient_respawn" default="true" doc="restart fastorient_node if it dies"/>
+  <arg name="supervisor_respawn" default="true"
+       doc="restart grasp_supervisor if it dies (it comes back idle; a goal it was running is lost, and arm_bridge_node's watchdog has stopped the arm)"/>
+  <arg name="respawn_delay" default="1.0" doc="[s] wait before restarting a node"/>
 
   <group if="$(arg load_description)">
     <param name="robot_description" textfile="$(arg description_file)"/>
@@ -46,6 +51,8 @@
     <arg name="calibration_file" value="$(arg calibration_file)"/>
     <arg name="fps" value="$(arg fps)"/>
     <arg name="frame_id" value="wrist_camera_optical_frame"/>
+    <arg name="respawn" value="$(arg camera_respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
   </include>
 
   <include file="$(find fastorient)/launch_xml/fastorient.launch">
@@ -53,6 +60,8 @@
     <arg name="image" value="/wrist_camera/image_raw"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="config" value="$(arg config)"/>
+    <arg name="respawn" value="$(arg fastorient_respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
   </include>
 
   <node pkg="fastorient" type="arm_bridge_node" name="arm_bridge_node" output="screen">
@@ -60,7 +69,8 @@
     <remap from="joint_group_vel_controller/command" to="$(arg controller)/command"/>
   </node>
 
-  <node pkg="fastorient" type="grasp_supervisor" name="grasp_supervisor" output="screen">
+  <node pkg="fastorient" type="grasp_supervisor" name="grasp_supervisor" output="screen"
+        respawn="$(arg supervisor_respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(arg config)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="timeout" value="$(arg grasp_timeout)" type="double"/>

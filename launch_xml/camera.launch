@@ -13,9 +13,12 @@
   <arg name="width" default="640" doc="mode asked from a device"/>
   <arg name="height" default="480" doc="mode asked from a device"/>
   <arg name="fps" default="60" doc="frame rate asked from a device"/>
+  <arg name="respawn" default="true" doc="restart camera_node if it dies (it holds no state; a lost device is retried by the node itself)"/>
+  <arg name="respawn_delay" default="1.0" doc="[s] wait before restarting it"/>
 
   <group ns="$(arg camera)">
-    <node pkg="fastorient" type="camera_node" name="camera_node" output="screen" required="false">
+    <node pkg="fastorient" type="camera_node" name="camera_node" output="screen" required="false"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
       <param name="source" value="$(arg source)" type="str"/>
       <param name="calibration_file" value="$(arg calibration_file)"/>
       <param name="rate" value="$(arg rate)" type="double"/>

@@ -70,7 +70,17 @@ def test_empty_scene_is_not_found(fo, background):
 def test_uniform_frames_are_not_found(value):
     # (paper mode: Otsu of a constant channel is 0, so the whole frame becomes the "object")
     assert not IMPROVED.detect(np.full((480, 640, 3), value, np.uint8)).found
-    assert not IMPROVED.detect(np.zeros((5, 7, 3), np.uint8)).found
+    assert not IMPROVED.detect(np.zeros((32, 32, 3), np.uint8)).found
+
+
+@pytest.mark.parametrize("shape", [(5, 7), (4, 61), (31, 640), (480, 31), (1, 1)])
+@pytest.mark.parametrize("fo", [IMPROVED, PAPER], ids=["improved", "paper"])
+def test_frames_below_the_minimum_size_are_rejected(fo, shape):
+    frame = np.random.default_rng(0).integers(0, 256, shape + (3,), dtype=np.uint8)
+    with pytest.raises(ValueError, match="too small.*at least 32x32"):
+        fo.detect(frame)
+    with pytest.raises(ValueError, match="too small"):
+        fo.estimate([frame])
 
 
 # ----------------------------------------------------------------- synthetic scenes

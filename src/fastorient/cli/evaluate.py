@@ -1,130 +1,155 @@
-"""The paper's simulated grasp evaluation: ``python -m fastorient.cli.evaluate --out DIR``.
+"""The paper's evaluation, simulated: ``fastorient-evaluate --out DIR`` (``make evaluate``).
 
-Runs the five objects x five backgrounds x three approaches (``--trials`` times, each trial at
-the random yaw of its own seed) in lock-step, and writes to ``--out``:
+Runs, in both FastOrient modes:
 
-- ``results_<mode>.json`` / ``.csv``: one row per trial (truth, estimate, error, category,
-  servo, grasp success, lift, stage timings, wall time);
-- ``summary_<mode>.json`` and ``summary.md``: grasp success %, orientation error median / p95,
-  the paper's orientation categories, overall and per background / approach / object;
-- with ``--repeatability``: ten repetitions of a few scenes and the spread of the estimate.
+- the main evaluation: the paper's 6 setups x 26 objects x 10 reaches of a hand-held camera
+  (15 frames during the 35 -> 20 cm reach), detection and orientation classes from the true
+  masks (:mod:`fastorient.eval.main_eval`, :mod:`fastorient.eval.detection`);
+- the grasp test: 5 objects x 5 backgrounds x 3 approaches x 10, the paper's method (turn the
+  wrist, reach in, no servo; both modes) and the project's full pipeline (improved mode, or the
+  modes of ``--full-modes``) (:mod:`fastorient.eval.grasp_test`).
 
-``--paper`` runs FastOrient in the paper's mode, ``--compare`` runs both modes.
+Writes into ``--out``: ``trials.jsonl`` (append-only, one line per trial with its
+``trial_id``; a run started again after a kill goes on where it stopped), ``report.md`` (the
+paper's numbers beside both modes for every class and setup) and ``figures/`` (bars per
+setup, repeatability boxplots, grasp bars, galleries of the worst overlays and of random
+trials). ``--workers N`` processes (default: all cores) or ``--ray ADDRESS`` (Ray tasks on a
+cluster; ``local`` for Ray's local mode) give the same records as one worker. ``--quick`` runs a
+small subset (a few minutes at most) into the same kind of folder.
 """
 from __future__ import annotations
 
-import argparse
-import csv
-import json
-import sys
-import time
-from pathlib import Path
-from typing import List, Optional
+import os
 
-from fastorient.eval.protocol import (PAPER_APPROACHES, PAPER_BACKGROUNDS, format_summary, paper_trials,
-                                      repeatability, run_trials, summarize)
-from fastorient.eval.trial import make_world
-from fastorient.sim.approaches import APPROACH_NAMES
-from fastorient.sim.backgrounds import BACKGROUND_NAMES
-from fastorient.sim.objects import OBJECT_NAMES, PAPER_SIM_OBJECTS
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # before numpy: see fastorient.eval.parallel
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-#: Scenes repeated ten times with --repeatability (one per background, mixed approaches).
-REPEAT_SCENES = (("banana", "beige", "top"), ("red_bottle", "white", "angulated"),
-                 ("red_tool", "dark", "lateral"), ("banana", "desk", "angulated"),
-                 ("red_bottle", "open_lab", "top"))
+import argparse  # noqa: E402
+import shlex  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import List, Optional  # noqa: E402
+
+from fastorient.eval.grasp_test import (GRASP_APPROACHES, GRASP_BACKGROUNDS, GraspChunk,  # noqa: E402
+                                        grasp_chunks)
+from fastorient.eval.main_eval import main_chunks  # noqa: E402
+from fastorient.eval.parallel import run_tasks  # noqa: E402
+from fastorient.eval.store import TrialStore  # noqa: E402
+from fastorient.sim.objects import OBJECT_NAMES, PAPER_SIM_OBJECTS  # noqa: E402
+from fastorient.sim.setups import SETUP_KEYS  # noqa: E402
+
+#: --quick: every setup with three objects (a lying coloured one, one with steel parts, a
+#: standing one), two reaches; two grasp cells per variant, one repetition; 4-tile galleries.
+QUICK_OBJECTS = ("banana", "red_tool", "can")
+QUICK_REPS = 2
+QUICK_GRASPS = {"paper_method": (("banana", "beige", "top"), ("red_tool", "dark", "lateral")),
+                "full_pipeline": (("banana", "beige", "top"), ("red_bottle", "open_lab", "angulated"))}
 
 
 def _names(kind, value, valid):
-    names = [v for v in value.split(",") if v] if value else list(valid)
+    names = [v for v in value.split(",") if v]
     bad = [n for n in names if n not in valid]
     if bad:
-        raise SystemExit(f"unknown {kind} {bad[0]!r}; valid {kind}s: {', '.join(valid)}")
+        raise SystemExit(f"unknown {kind} {bad[0]!r}; valid: {', '.join(valid)}")
     return names
 
 
-def _write_rows(path_base: Path, results):
-    rows = [r.to_dict() for r in results]
-    path_base.with_suffix(".json").write_text(json.dumps(rows, indent=1) + "\n")
-    if not rows:
-        return
-    flat = []
-    for row in rows:
-        times = row.pop("stage_times")
-        row.update({f"t_{k.lower()}": v for k, v in times.items()})
-        flat.append(row)
-    keys = list(dict.fromkeys(k for row in flat for k in row))
-    with path_base.with_suffix(".csv").open("w", newline="") as fh:
-        writer = csv.DictWriter(fh, keys)
-        writer.writeheader()
-        writer.writerows(flat)
+def build_tasks(args) -> list:
+    """The chunks this invocation asks for."""
+    tasks = []
+    full_modes = tuple(_names("mode", args.full_modes, ("paper", "improved")))
+    if args.quick:
+        if args.only in ("all", "main"):
+            tasks += main_chunks(SETUP_KEYS, QUICK_OBJECTS, range(QUICK_REPS))
+        if args.only in ("all", "grasp"):
+            for variant, cells in QUICK_GRASPS.items():
+                modes = ("paper", "improved") if variant == "paper_method" else full_modes
+                tasks += [GraspChunk(variant, o, b, a, (0,), modes) for o, b, a in cells]
+        return tasks
+    if args.only in ("all", "main"):
+        setups = _names("setup", args.setups, SETUP_KEYS) if args.setups else SETUP_KEYS
+        objects = _names("object", args.objects, OBJECT_NAMES) if args.objects else OBJECT_NAMES
+        tasks += main_chunks(setups, objects, range(args.reps))
+    if args.only in ("all", "grasp"):
+        tasks += grasp_chunks(range(args.grasp_reps), PAPER_SIM_OBJECTS, GRASP_BACKGROUNDS,
+                              GRASP_APPROACHES, full_modes=full_modes)
+    return tasks
+
+
+def write_outputs(out: Path, meta: dict, gallery: bool = True, workers_world=None, tiles: int = 8) -> Path:
+    """report.md and figures/ from everything in out/trials.jsonl."""
+    from fastorient.eval.figures import all_figures
+    from fastorient.eval.report import render_report
+    records = TrialStore(out / "trials.jsonl").records()
+    figures = all_figures(records, out / "figures")
+    if gallery and any(r.get("kind") == "main" for r in records):
+        from fastorient.eval import gallery as gal
+        from fastorient.sim.hand_scene import HandWorld
+        world = workers_world or HandWorld()
+        try:
+            for mode in ("paper", "improved"):
+                picked = gal.worst(records, mode, n=tiles)
+                if picked:
+                    figures.append(gal.gallery(world, picked, out / "figures" / f"gallery_worst_{mode}.png",
+                                               f"The worst trials, {mode} mode"))
+            figures.append(gal.gallery(world, gal.sample(records, n=tiles), out / "figures" / "gallery_random.png",
+                                       "Trials picked at random (seed 0)"))
+        finally:
+            if workers_world is None:
+                world.close()
+    path = out / "report.md"
+    path.write_text(render_report(records, meta, figures))
+    return path
 
 
 def main(argv: Optional[List[str]] = None) -> int:
     """Entry point; returns the exit status."""
-    ap = argparse.ArgumentParser(prog="python -m fastorient.cli.evaluate", description=__doc__.splitlines()[0])
-    ap.add_argument("--trials", type=int, default=1, help="repetitions of the 75-scene grid (default 1)")
-    ap.add_argument("--out", required=True, help="output folder")
-    ap.add_argument("--paper", action="store_true", help="FastOrient in the paper's mode")
-    ap.add_argument("--compare", action="store_true", help="run the improved and the paper's mode")
-    ap.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
-    ap.add_argument("--objects", default="", help="comma-separated subset (default: the paper's five)")
-    ap.add_argument("--backgrounds", default="", help="comma-separated subset")
-    ap.add_argument("--approaches", default="", help="comma-separated subset")
-    ap.add_argument("--repeatability", action="store_true", help="also 10 repetitions of a few scenes")
-    ap.add_argument("--quiet", action="store_true", help="no per-trial lines")
+    ap = argparse.ArgumentParser(prog="fastorient-evaluate", description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="out/evaluate", help="output folder (default out/evaluate)")
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                    help="worker processes (default: all cores)")
+    ap.add_argument("--ray", metavar="ADDRESS", default=None,
+                    help="run the trials as Ray tasks on this cluster ('local': Ray's local mode)")
+    ap.add_argument("--quick", action="store_true", help="a small subset (a few minutes)")
+    ap.add_argument("--only", choices=("all", "main", "grasp"), default="all", help="which part to run")
+    ap.add_argument("--setups", default="", help="comma-separated subset of the setups")
+    ap.add_argument("--objects", default="", help="comma-separated subset of the 26 objects")
+    ap.add_argument("--reps", type=int, default=10, help="reaches per object and setup (default 10)")
+    ap.add_argument("--grasp-reps", type=int, default=10, help="repetitions per grasp cell (default 10)")
+    ap.add_argument("--full-modes", default="improved",
+                    help="modes of the full-pipeline grasps (default improved; 'paper,improved' for both)")
+    ap.add_argument("--no-gallery", action="store_true", help="skip the overlay galleries")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
-    objects = _names("object", args.objects, OBJECT_NAMES) if args.objects else list(PAPER_SIM_OBJECTS)
-    backgrounds = _names("background", args.backgrounds, BACKGROUND_NAMES) if args.backgrounds \
-        else list(PAPER_BACKGROUNDS)
-    approaches = _names("approach", args.approaches, APPROACH_NAMES) if args.approaches else list(PAPER_APPROACHES)
-    if args.trials < 1:
-        print("--trials must be >= 1", file=sys.stderr)
+    if args.workers < 1 or args.reps < 1 or args.grasp_reps < 1:
+        print("--workers, --reps and --grasp-reps must be >= 1", file=sys.stderr)
         return 2
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    modes = ["improved", "paper"] if args.compare else ["paper" if args.paper else "improved"]
-    specs = paper_trials(args.trials, args.seed, objects, backgrounds, approaches)
-    world = make_world()
-    md = ["# FastOrient simulated grasp evaluation", "",
-          f"{len(specs)} trials per mode: {len(objects)} objects x {len(backgrounds)} backgrounds x "
-          f"{len(approaches)} approaches x {args.trials}, yaw drawn from seeds {args.seed}..{args.seed + len(specs) - 1}.", ""]
+    store = TrialStore(out / "trials.jsonl")
+    if store.repaired:
+        print(f"trials.jsonl: cut {store.repaired} bytes of a line left half written", file=sys.stderr)
+    tasks = build_tasks(args)
+    total = sum(len(t.trial_ids()) for t in tasks)
+    have = sum(tid in store.done for t in tasks for tid in t.trial_ids())
+    print(f"{total} trials asked for, {have} already in {out / 'trials.jsonl'}; "
+          f"{'Ray at ' + args.ray if args.ray else str(args.workers) + ' worker(s)'}", file=sys.stderr)
+    t0 = time.perf_counter()
     try:
-        for mode in modes:
-            t0 = time.perf_counter()
-
-            def progress(i, r):
-                if not args.quiet:
-                    err = "-" if r.orientation_error_deg is None else f"{r.orientation_error_deg:5.1f}"
-                    print(f"[{mode} {i + 1}/{len(specs)}] {r.object:10s} {r.background:8s} {r.approach:9s} "
-                          f"yaw {r.yaw_deg:6.1f}  err {err}  {r.category:9s} servo {r.servo_iterations:3d} "
-                          f"{'OK  ' if r.grasp_success else 'FAIL'} {r.reason}  {r.wall_time_s:.1f} s", flush=True)
-
-            results = run_trials(specs, paper=(mode == "paper"), world=world, progress=progress)
-            summary = summarize(results)
-            summary["mode"] = mode
-            summary["total_wall_time_s"] = round(time.perf_counter() - t0, 1)
-            _write_rows(out / f"results_{mode}", results)
-            (out / f"summary_{mode}.json").write_text(json.dumps(summary, indent=1) + "\n")
-            md.append(format_summary(summary, f"{mode} mode ({summary['total_wall_time_s']} s)"))
-            g = summary["overall"]
-            print(f"{mode}: grasp success {g['grasp_success_pct']}% of {g['trials']} (paper 91.1%), orientation error "
-                  f"median {g['orientation_error_median_deg']} / p95 {g['orientation_error_p95_deg']} deg, "
-                  f"wall mean {g['wall_time_mean_s']} s / max {g['wall_time_max_s']} s")
-            if args.repeatability:
-                reps = [repeatability(o, b, a, paper=(mode == "paper"), world=world) for o, b, a in REPEAT_SCENES]
-                (out / f"repeatability_{mode}.json").write_text(json.dumps(reps, indent=1) + "\n")
-                md += ["", f"### Repeatability ({mode}): 10 repetitions, estimate - truth", "",
-                       "| scene | found | range (deg) | std (deg) | grasp % |", "|---|---|---|---|---|"]
-                for r in reps:
-                    md.append(f"| {r['object']} / {r['background']} / {r['approach']} | {r['found']}/10 | "
-                              f"{r['range_deg']} | {r['std_deg']} | {r['grasp_success_pct']} |")
-                    print(f"repeatability {r['object']}/{r['background']}/{r['approach']}: range {r['range_deg']} deg, "
-                          f"std {r['std_deg']} deg")
-                md.append("")
-    finally:
-        world.close()
-    (out / "summary.md").write_text("\n".join(md) + "\n")
-    print(f"written to {out}/ (summary.md, summary_*.json, results_*.json/.csv)")
+        written = run_tasks(tasks, store, workers=args.workers, ray_address=args.ray,
+                            progress=not args.quiet)
+    except KeyboardInterrupt:
+        done = sum(tid in store.done for t in tasks for tid in t.trial_ids())
+        print(f"\ninterrupted: {done} of {total} trials in {out / 'trials.jsonl'}; "
+              "the same command goes on from there", file=sys.stderr)
+        return 130
+    wall = time.perf_counter() - t0
+    meta = {"command": "fastorient-evaluate " + " ".join(shlex.quote(a) for a in (argv if argv is not None
+                                                                                  else sys.argv[1:])),
+            "written": written, "wall_s": wall, "workers": "Ray" if args.ray else args.workers,
+            "note": " (resumed)" if have else ""}
+    report = write_outputs(out, meta, gallery=not args.no_gallery, tiles=4 if args.quick else 8)
+    print(f"{written} trials in {wall:.0f} s; report: {report}", file=sys.stderr)
     return 0
 
 

@@ -57,6 +57,9 @@ class TrialResult:
         refined_object_angle_deg: the top-down second look's long-axis angle in its image (a
             tilted approach; None when there was none or it found nothing).
         refine_rotation_deg: the wrist correction the second look made.
+        target_precision: share of the pixels of FastOrient's last target at ORIENT that are
+            the object's (scoring only: under 0.5 the target was not the object); None when
+            nothing was found.
     """
 
     object: str
@@ -85,6 +88,7 @@ class TrialResult:
     renders: int = 0
     refined_object_angle_deg: Optional[float] = None
     refine_rotation_deg: float = 0.0
+    target_precision: Optional[float] = None
 
     def to_dict(self) -> dict:
         """Plain JSON-able dict."""
@@ -132,6 +136,13 @@ class _Pictures:
 REACH_FRACTION = {"top": 0.7, "angulated": 0.7, "variable": 0.7, "lateral": 0.4}
 
 
+def warm_up_renderer(world) -> None:
+    """Draw once after a reset: the eglRenderer's first draw after bodies were removed and made
+    can differ slightly from the next ones, which would make a trial depend on the one before."""
+    pose = world.camera_pose()
+    world.camera.render(pose.position, pose.rotation, segmentation=False)
+
+
 def default_config(world) -> SupervisorConfig:
     """SupervisorConfig defaults with the simulated arm's joint limits and base position."""
     return SupervisorConfig(joint_lower=tuple(world.robot.lower), joint_upper=tuple(world.robot.upper),
@@ -175,6 +186,7 @@ def run_trial(object: str, background: str, approach: str, yaw: Optional[float] 
 
 def _run(world, object, background, approach, yaw, seed, paper, out_dir, config, wall0):
     spec = world.reset(object, background, approach, yaw=yaw, seed=seed)
+    warm_up_renderer(world)
     if config is None:
         config = default_config(world)
     detector = FastOrient(Params(mode="paper") if paper else None)
@@ -194,7 +206,7 @@ def _run(world, object, background, approach, yaw, seed, paper, out_dir, config,
     # from wherever the camera is).
     world.move_along_approach(REACH_FRACTION.get(world.approach.name, 1.0))
     robot = LockstepRobot(world, on_frame=on_frame)
-    truth = truth_for = None
+    truth = truth_for = target_precision = None
     sup.start(world.sim_time)
     stage = sup.stage
     steps = 0
@@ -204,6 +216,7 @@ def _run(world, object, background, approach, yaw, seed, paper, out_dir, config,
         if sup.estimate is not None and sup.estimate is not truth_for:
             # The camera has not moved since the frames (a retry measures again further back).
             truth, truth_for = world.ground_truth(with_mask=False), sup.estimate
+            target_precision = _target_precision(world, sup.estimate)
         if pics is not None and sup.stage != stage:
             _stage_picture(pics, world, stage, sup, captured)
         stage = sup.stage
@@ -236,7 +249,8 @@ def _run(world, object, background, approach, yaw, seed, paper, out_dir, config,
         stage_times={k: round(v, 3) for k, v in res.stage_times.items()},
         sim_time_s=round(world.sim_time, 3), wall_time_s=0.0, renders=robot.renders,
         refined_object_angle_deg=_deg(res.refined_object_angle) if res.refined else None,
-        refine_rotation_deg=round(math.degrees(res.refine_rotation), 3))
+        refine_rotation_deg=round(math.degrees(res.refine_rotation), 3),
+        target_precision=None if target_precision is None else round(target_precision, 4))
     if pics is not None:
         pics.wrist("wrist_6_end", world.camera_rgb(),
                    caption=f"{result.status}: {'lifted and held' if success else result.reason}")
@@ -246,6 +260,15 @@ def _run(world, object, background, approach, yaw, seed, paper, out_dir, config,
         (pics.out / "result.json").write_text(json.dumps(result.demo_json(), indent=2) + "\n")
         (pics.out / "trial.json").write_text(json.dumps(result.to_dict(), indent=2) + "\n")
     return result
+
+
+def _target_precision(world, estimate) -> Optional[float]:
+    """Share of the last found ORIENT target's pixels on the object (truth, for scoring)."""
+    last = next((d for d in reversed(estimate.detections) if d.found and d.mask is not None), None)
+    if last is None:
+        return None
+    mask = world.object_mask()
+    return float((last.mask & mask).sum()) / max(int(last.mask.sum()), 1)
 
 
 def _stage_picture(pics, world, finished, sup, captured):

@@ -7,7 +7,9 @@ Topics (relative, so ``rosrun`` of this node and fastorient_node connect on ``im
 - ``camera_info`` (sensor_msgs/CameraInfo) with the same header, from the calibration file,
   scaled when frames are not the calibrated size.
 
-A camera that is unplugged (or absent at start) is logged once, retried every
+A camera that is unplugged (or absent at start) is named with the reason at warning level
+(``/dev/video9 does not exist (unplugged?)``) when it fails and whenever the reason changes, and
+again every ``REMIND_PERIOD`` seconds while it stays away; it is retried every
 ``~retry_period`` seconds while the node stays up, and published again when it is back. A
 missing or unreadable file source is a fatal error that names it.
 """
@@ -23,6 +25,8 @@ from fastorient.ros.frame_source import DeviceSource, EndOfSource, SourceError, 
 from fastorient.ros.node_params import Param, non_negative, one_of, positive, read_params
 
 DEFAULT_CALIBRATION = "package://fastorient/config/ps3eye_640x480.yaml"
+#: [s] a device that stays unavailable is named again at warning level this often.
+REMIND_PERIOD = 30.0
 
 
 #: Private parameters (logged by camera_node's own start-up line, with what they resolved to).
@@ -98,16 +102,27 @@ class CameraNode:
         self.published += 1
 
     def _wait_for_device(self):
-        """Reopen a lost device every retry_period until it is back or the node shuts down."""
+        """Reopen a lost device every retry_period until it is back or the node shuts down.
+
+        The device and why it cannot be opened are logged at warning level on the first failure,
+        whenever the reason changes, and every REMIND_PERIOD seconds while it stays away.
+        """
         src = self.source
-        rospy.logerr("camera_node: camera %s unavailable: %s; retrying every %.1f s",
-                     src.name, src.reason, self.retry_period)
+        if src.reason and src.reason != "not opened yet":  # lost while running
+            rospy.logwarn("camera_node: camera %s lost: %s", src.name, src.reason)
+        last_reason, last_warned = None, None
         while not rospy.is_shutdown():
             if src.open():
                 mode = src.mode()
                 rospy.loginfo("camera_node: camera %s is open (%dx%d at %.0f Hz)", src.name, *mode)
                 return True
-            rospy.logdebug("camera_node: %s still unavailable: %s", src.name, src.reason)
+            now = rospy.get_time()
+            if src.reason != last_reason or now - last_warned >= REMIND_PERIOD:
+                rospy.logwarn("camera_node: camera %s unavailable: %s; retrying every %.1f s",
+                              src.name, src.reason, self.retry_period)
+                last_reason, last_warned = src.reason, now
+            else:
+                rospy.logdebug("camera_node: %s still unavailable: %s", src.name, src.reason)
             rospy.sleep(self.retry_period)
         return False
 

@@ -5,21 +5,26 @@ buffer of ``~buff_size`` bytes (16 MB: several 640x480 frames). rospy reads up t
 per socket read and keeps only the newest complete message of what it read; with its default of
 64 KB it reads one frame at a time and queue_size=1 never drops anything, so a slow detector
 would fall ever further behind. Frames older than ``~max_age`` when they arrive are dropped and
-counted.
+counted (``dropped_stale``), and so are frames stamped more than ``~max_future`` ahead of the
+node's clock (``dropped_future``: a camera with a wrong clock, or a forged stamp, must not
+pass the age check).
 
 Publishes, for every frame it processes, ``orientation`` (fastorient/Orientation, same header as
 the image); ``debug_image`` (the overlay, rgb8; drawn only while someone subscribes); and
 ``~statistics`` (fastorient/FrameStatistics, about once a second).
 
 Offers ``estimate`` (fastorient/EstimateOrientation): Algorithm 1's loop over the next N fresh
-frames, answered with FastOrient.estimate's axial median, or success=false with a message on a
-timeout or too few detections.
+frames, answered with FastOrient's axial median (``FastOrient.combine`` of the detections the
+image callback made, kept without their masks: a 1000-frame request holds kilobytes, not
+frames), or success=false with a message on a timeout or too few detections.
 
 Every fastorient.Params field is a private parameter of the same name, logged at start-up and
-changeable at run time with dynamic_reconfigure (cfg/FastOrient.cfg). A malformed image is
-answered with found=false and a throttled error; it never yields found=true.
+changeable at run time with dynamic_reconfigure (cfg/FastOrient.cfg). A malformed image (or
+one below FastOrient's minimum size, 32x32) is answered with found=false and a throttled error;
+it never yields found=true.
 """
 import collections
+import dataclasses
 import math
 import threading
 import time
@@ -49,22 +54,24 @@ NODE_PARAMS = {
 STARTUP_PARAMS = {
     "buff_size": Param(2 ** 24, int, positive, "[bytes] image subscriber buffer (rospy's default drops no frames)"),
     "statistics_period": Param(1.0, float, positive, "[s] ~statistics period"),
+    "max_future": Param(0.1, float, positive, "[s] frames stamped further ahead of this node's clock are dropped"),
 }
 MAX_ESTIMATE_FRAMES = 1000
+MAX_ESTIMATE_TIMEOUT = 3600.0  # [s] a longer request is a mistake (and overflows Event.wait)
 
 
 class _Collector:
-    """Frames gathered for one estimate request."""
+    """The detections of the frames gathered for one estimate request (without their masks)."""
 
     def __init__(self, n):
         self.n = n
-        self.frames = []
+        self.detections = []
         self.done = threading.Event()
 
-    def add(self, rgb):
-        if len(self.frames) < self.n:
-            self.frames.append(rgb)
-            if len(self.frames) >= self.n:
+    def add(self, detection):
+        if len(self.detections) < self.n:
+            self.detections.append(dataclasses.replace(detection, mask=None))
+            if len(self.detections) >= self.n:
                 self.done.set()
 
 
@@ -86,6 +93,7 @@ class FastOrientNode:
         rospy.loginfo("fastorient_node: %s", self._describe())
         startup = read_params(STARTUP_PARAMS, rospy.get_param, "fastorient_node", rospy.loginfo)
         self.buff_size, self.stats_period = startup["buff_size"], startup["statistics_period"]
+        self.max_future = startup["max_future"]
 
         self.stats = FrameStatistics()
         self._times = collections.deque(maxlen=1000)
@@ -171,6 +179,12 @@ class FastOrientNode:
                 self._warned_zero_stamp = True
         else:
             age = (now - header.stamp).to_sec()
+            if -age > self.max_future:
+                self.stats.dropped_future += 1
+                rospy.logwarn_throttle(5.0, "fastorient_node: dropped a frame stamped %.3f s in the future "
+                                       "(> ~max_future %.3f s: a wrong camera clock, or use_sim_time without "
+                                       "/clock?); %d so far" % (-age, self.max_future, self.stats.dropped_future))
+                return
             self._ages.append(age)
             if age > self.max_age:
                 self.stats.dropped_stale += 1
@@ -186,6 +200,9 @@ class FastOrientNode:
         t0 = time.perf_counter()
         try:
             det = fo.detect(rgb)
+        except ValueError as err:  # a frame the library refuses (below its minimum size)
+            self._reject(header, str(err))
+            return
         except Exception as err:  # the library must not take the node down with a bad frame
             self._reject(header, f"FastOrient failed on this frame: {err}")
             return
@@ -196,7 +213,7 @@ class FastOrientNode:
         self.orientation_pub.publish(out)
         with self._lock:
             for c in self._collectors:
-                c.add(rgb)
+                c.add(det)
         if self.debug_pub.get_num_connections() > 0:
             try:
                 self.debug_pub.publish(rgb_to_image(draw_overlay(rgb, det), header))
@@ -227,10 +244,11 @@ class FastOrientNode:
         n = int(req.frames) or self.params.n_frames
         timeout = float(req.timeout) or self.estimate_timeout
         resp = EstimateOrientationResponse()
-        if n > MAX_ESTIMATE_FRAMES or not (timeout > 0 and math.isfinite(timeout)):
+        if n > MAX_ESTIMATE_FRAMES or not (0 < timeout <= MAX_ESTIMATE_TIMEOUT):
             resp.success = False
-            resp.message = (f"bad request: frames must be <= {MAX_ESTIMATE_FRAMES} and timeout "
-                            f"positive (got frames={req.frames}, timeout={req.timeout})")
+            resp.message = (f"bad request: frames must be <= {MAX_ESTIMATE_FRAMES} and timeout 0 (the "
+                            f"default) or in (0, {MAX_ESTIMATE_TIMEOUT:g}] s (got frames={req.frames}, "
+                            f"timeout={req.timeout})")
             return resp
         collector = _Collector(n)
         with self._lock:
@@ -240,15 +258,15 @@ class FastOrientNode:
         finally:
             with self._lock:
                 self._collectors.remove(collector)
-        frames = list(collector.frames)
+        detections = list(collector.detections)
         if not complete:
             resp.success = False
-            resp.message = (f"timeout after {timeout:.2f} s: {len(frames)} of {n} fresh frames "
+            resp.message = (f"timeout after {timeout:.2f} s: {len(detections)} of {n} fresh frames "
                             "arrived (is image_raw publishing?)")
             resp.frames_used = 0
             return resp
         try:
-            est = self.fo.estimate(frames)
+            est = self.fo.combine(detections)
         except Exception as err:
             resp.success = False
             resp.message = f"FastOrient.estimate failed: {err}"

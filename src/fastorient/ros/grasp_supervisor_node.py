@@ -17,15 +17,21 @@ joint-limit check, the finger gap when the gripper's joints are in it) and tf (`
 -> ``~camera_frame``, from robot_state_publisher). The table top is the parameter
 ``~surface_z`` (in ``~world_frame``). Nothing here calls a simulator service: the grasp starts
 from wherever the camera is, on the object in view; the object is held when the gripper stalled
-on it before closing fully. A goal is preempted (cancelled) at any stage: zero twist, wrist
-target cancelled, result with success=false. Aborts carry the supervisor's reason.
+on it before closing fully. A goal is preempted (cancelled, or replaced by a new goal) at any
+stage: zero twist, wrist target cancelled, result with success=false. Aborts carry the
+supervisor's reason.
+
+Every goal ends with a result and a zero twist, whatever happens (issue 13): a cancel or a new
+goal closes a :class:`~fastorient.control.supervisor.gate.MotionGate` (zero twist at once, no
+later motion); a shutdown (a ``required`` node died, Ctrl-C) ends the goal from a rospy shutdown
+hook, *before* rospy closes the topics -- ``rospy.is_shutdown()`` turns true only once they are
+closed, and rospy drops what is published then; bad goal fields and unexpected errors abort.
 
 Parameters: every SupervisorConfig field (:mod:`fastorient.ros.supervisor_params`), every
 fastorient.Params field (as for fastorient_node), every MotionConfig field as ``~motion_<name>``,
 and :data:`NODE_PARAMS`.
 """
 import dataclasses
-import math
 import threading
 import time
 
@@ -41,12 +47,13 @@ from std_srvs.srv import SetBool
 
 from fastorient import FastOrient
 from fastorient.control.intrinsics import Intrinsics
-from fastorient.control.motion_executor import MotionConfig, MotionExecutor
+from fastorient.control.motion_executor import MotionExecutor
 from fastorient.control.supervisor import GraspSupervisor, GripperState, Observation, Stage
+from fastorient.control.supervisor.gate import MotionGate, goal_timeout
 from fastorient.msg import GraspAction, GraspFeedback, GraspResult
 from fastorient.ros import supervisor_params
 from fastorient.ros.image_conversion import ImageRejected, image_to_rgb
-from fastorient.ros.node_params import Param, convert, finite, positive, read_params
+from fastorient.ros.node_params import Param, finite, positive, read_params
 from fastorient.ros.param_conversion import field_names, params_from
 from fastorient.ros.pose_conversion import quaternion_to_rot
 
@@ -68,19 +75,6 @@ NODE_PARAMS = {
                            doc="prismatic finger joints (their sum is the gap); [] = none reported"),
     "buff_size": Param(2 ** 24, int, positive, "[bytes] image subscriber buffer"),
 }
-MOTION_PREFIX = "motion_"
-
-
-def motion_config_from(get):
-    """MotionConfig from ``~motion_<field>`` parameters (``get(name, default)``)."""
-    base = MotionConfig()
-    values = {}
-    for f in dataclasses.fields(MotionConfig):
-        default = getattr(base, f.name)
-        values[f.name] = convert(MOTION_PREFIX + f.name, Param(default, float),
-                                 get("~" + MOTION_PREFIX + f.name, default))
-    return MotionConfig(**values)
-
 
 class GraspSupervisorNode:
     """The action server; one goal at a time, run in actionlib's goal thread.
@@ -97,7 +91,7 @@ class GraspSupervisorNode:
         sup_values = {k: rospy.get_param("~" + k) for k in supervisor_params.defaults()
                       if rospy.has_param("~" + k)}
         self.config = supervisor_params.config_from(sup_values)
-        self.motion_config = motion_config_from(rospy.get_param)
+        self.motion_config = supervisor_params.motion_config_from(rospy.get_param)
         lib_values = {k: rospy.get_param("~" + k) for k in field_names() if rospy.has_param("~" + k)}
         self.params = params_from(lib_values)
         self.detector = FastOrient(self.params)
@@ -114,18 +108,26 @@ class GraspSupervisorNode:
         self._gripper = None          # GripperState of the last finished goal
         self._twisting = False
         self._speed = None            # fastest arm joint (rad/s) in the last joint_states, if given
+        self._joints_at = 0.0         # time.monotonic() of the last joint_states
+        self._stop_reason = None      # set by the shutdown hook: the goal must end now
+        self._preempt_reason = None   # why actionlib preempted the goal
+        self._goal_idle = threading.Event()
+        self._goal_idle.set()
 
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.twist_pub = rospy.Publisher("camera_twist", TwistStamped, queue_size=1)
         self.wrist_pub = rospy.Publisher("wrist_command", Float64, queue_size=1)
         self.gripper = actionlib.SimpleActionClient(node["gripper_action"], GripperCommandAction)
+        self._gate = MotionGate(self._stop_now)
         rospy.Subscriber("wrist_camera/image_raw", Image, self._on_image, queue_size=1,
                          buff_size=int(node["buff_size"]), tcp_nodelay=True)
         rospy.Subscriber("wrist_camera/camera_info", CameraInfo, self._on_info, queue_size=1)
         rospy.Subscriber("joint_states", JointState, self._on_joints, queue_size=1)
         self.server = actionlib.SimpleActionServer("grasp", GraspAction, execute_cb=self._execute,
                                                    auto_start=False)
+        self.server.register_preempt_callback(self._on_preempt)
+        rospy.on_shutdown(self._on_shutdown)
         self.server.start()
 
     # -------------------------------------------------------------- inputs
@@ -159,6 +161,7 @@ class GraspSupervisorNode:
         fingers = [pos[n] for n in self.node_cfg["finger_joints"] if n in pos]
         gap = float(np.sum(fingers)) if fingers and len(fingers) == len(self.node_cfg["finger_joints"]) else None
         self._joints = (tuple(float(pos[n]) for n in arm), gap)
+        self._joints_at = time.monotonic()
         if len(msg.velocity) == len(msg.name):
             vel = dict(zip(msg.name, msg.velocity))
             self._speed = max(abs(float(vel[n])) for n in arm)
@@ -173,15 +176,65 @@ class GraspSupervisorNode:
                                          seq=seq)
         self._wake.set()
 
+    # ------------------------------------------------------------- stopping
+    def _stop_now(self):
+        """Zero twist and cancel the wrist target (the MotionGate calls it under its lock)."""
+        self._publish_twist(np.zeros(6))
+        self.wrist_pub.publish(Float64(float("nan")))
+
+    def _on_preempt(self):
+        """actionlib: the client cancelled the goal, or a new goal replaces it."""
+        self._preempt_reason = "preempted: " + ("a new goal replaced this one" if self.server.is_new_goal_available()
+                                                else "cancelled by the client")
+        self._gate.close(self._preempt_reason)
+        self._wake.set()
+
+    def _on_shutdown(self):
+        """rospy shutdown hook (before the topics close): end a running goal, let its result leave."""
+        self._stop_reason = "shutting down: the node was stopped (a required node died, or the launch ended)"
+        self._gate.close(self._stop_reason)
+        self._wake.set()
+        if not self._goal_idle.is_set():
+            if not self._goal_idle.wait(2.0):
+                rospy.logerr("grasp_supervisor: the goal did not end within 2 s of the shutdown")
+            time.sleep(0.2)  # the result and the stop are sent by rospy's publisher threads
+
+    def _abort_early(self, message):
+        """End the goal before the supervisor started: stop, then an aborted result."""
+        self._gate.close(message)
+        rospy.logwarn("grasp_supervisor: goal aborted: %s", message)
+        self.server.set_aborted(GraspResult(success=False, stage="IDLE", message=message), message)
+
     # ------------------------------------------------------------- the goal
     def _execute(self, goal):
-        timeout = goal.timeout if goal.timeout > 0 and math.isfinite(goal.timeout) else self.node_cfg["timeout"]
+        """actionlib's goal thread: one goal from start to result (always a result)."""
+        self._goal_idle.clear()
+        self._preempt_reason = None
+        self._gate.open()
+        try:
+            self._run_goal(goal)
+        except Exception as err:  # whatever went wrong: stop, and say so in the result
+            rospy.logerr("grasp_supervisor: the goal failed: %s", err, exc_info=True)
+            if self.server.is_active():
+                self._abort_early(f"internal error: {type(err).__name__}: {err}")
+        finally:
+            self._gate.close("no goal")
+            self._goal_idle.set()
+
+    def _run_goal(self, goal):
+        try:
+            timeout = goal_timeout(goal.timeout, self.node_cfg["timeout"])
+        except ValueError as err:
+            self._abort_early(str(err))
+            return
         t_goal = time.monotonic()
         self._switch_servo_node_off()
         missing = self._wait_inputs()
-        if missing:
-            self.server.set_aborted(GraspResult(success=False, stage="IDLE", message=f"no {missing}: is the "
-                                                "robot interface (driver, robot_state_publisher, camera) up?"))
+        if self._stop_reason is not None:
+            self._abort_early(self._stop_reason)
+            return
+        if missing and not self.server.is_preempt_requested():
+            self._abort_early(f"no {missing}: is the robot interface (driver, robot_state_publisher, camera) up?")
             return
         sup = GraspSupervisor(dataclasses.replace(self.config, total_timeout=timeout), self.detector)
         executor = MotionExecutor(self.motion_config)
@@ -192,10 +245,10 @@ class GraspSupervisorNode:
         last_feedback = 0.0
         sup.start(rospy.get_time())
         while not sup.done:
-            if rospy.is_shutdown():
-                sup.cancel("shutting down")
+            if self._stop_reason is not None or rospy.is_shutdown():
+                sup.cancel(self._stop_reason or "shutting down")
             elif self.server.is_preempt_requested():
-                sup.cancel("preempted")
+                sup.cancel(self._preempt_reason or "preempted")
             elif time.monotonic() - t_goal > timeout:  # backstop for a clock that stopped
                 reason_override = f"timeout: the grasp took more than {timeout:g} s"
                 sup.cancel(reason_override)
@@ -230,22 +283,31 @@ class GraspSupervisorNode:
             if not sup.done:
                 self._wake.wait(1.0 / self.node_cfg["rate"])
                 self._wake.clear()
-        self._settle()
+        if self._stop_reason is None:
+            self._settle()
+        self._gate.close("goal ended")
         self._finish(sup, reason_override)
 
     def _settle(self, still=0.02):
         """After the STOP: wait (up to ~settle_timeout) until no arm joint moves faster than ``still``
-        rad/s, so that a result means the arm has stopped. Without velocities in joint_states, no wait."""
+        rad/s, so that a result means the arm has stopped. Without velocities in joint_states, or without
+        joint_states newer than ~tf_timeout (the driver is gone), no wait."""
         deadline = time.monotonic() + self.node_cfg["settle_timeout"]
-        while time.monotonic() < deadline and not rospy.is_shutdown():
+        while time.monotonic() < deadline and not rospy.is_shutdown() and self._stop_reason is None:
             speed = self._speed
-            if speed is None or speed < still:
+            if speed is None or speed < still or time.monotonic() - self._joints_at > self.node_cfg["tf_timeout"]:
                 return
             time.sleep(0.02)
         rospy.logwarn("grasp_supervisor: the arm still moves %.3f rad/s %g s after the stop", self._speed,
                       self.node_cfg["settle_timeout"])
 
     def _send(self, act):
+        """Carry out one Actuation through the MotionGate: motion only while it is open."""
+        moving = not act.stop and (bool(np.any(act.twist != 0)) or act.wrist_target is not None
+                                   or act.gripper_goal is not None)
+        self._gate.send(moving, lambda: self._actuate(act))
+
+    def _actuate(self, act):
         """Carry out one Actuation: twist, wrist target, gripper goal, or stop."""
         if act.stop:
             self._publish_twist(np.zeros(6))
@@ -283,7 +345,7 @@ class GraspSupervisorNode:
     def _wait_inputs(self):
         """'' when camera_info, joint_states, tf and the gripper action are there, else what is missing."""
         deadline = time.monotonic() + self.node_cfg["info_timeout"]
-        while not rospy.is_shutdown():
+        while not rospy.is_shutdown() and self._stop_reason is None and not self.server.is_preempt_requested():
             missing = [name for name, ok in (
                 ("camera_info", self._intrinsics is not None), ("joint_states", self._joints is not None),
                 (f"tf {self.node_cfg['world_frame']} -> {self.node_cfg['camera_frame']}",
@@ -293,7 +355,7 @@ class GraspSupervisorNode:
             if not missing or time.monotonic() > deadline:
                 return ", ".join(missing)
             time.sleep(0.05)
-        return "ROS (shutting down)"
+        return ""
 
     def _publish_twist(self, twist):
         twist = np.asarray(twist, dtype=float)
@@ -319,19 +381,7 @@ class GraspSupervisorNode:
 
     def _finish(self, sup, reason_override):
         res = sup.result
-        out = GraspResult()
-        out.success = bool(res.success)
-        out.stage = res.failed_stage.value if res.failed_stage is not None else Stage.VERIFY.value
-        out.message = reason_override or res.reason or "lifted and held"
-        out.estimated_object_angle = _finite(res.object_angle)
-        out.gripper_angle = _finite(res.gripper_angle)
-        out.wrist_rotation = _finite(res.wrist_rotation)
-        out.is_round = bool(res.is_round)
-        out.servo_iterations = int(res.servo_iterations)
-        out.servo_converged = bool(res.servo_converged)
-        out.lift_height = _finite(res.lift_height)
-        out.stage_names = list(res.stage_times)
-        out.stage_durations = [float(v) for v in res.stage_times.values()]
+        out = supervisor_params.result_message(res, reason_override, GraspResult())
         rospy.loginfo("grasp_supervisor: %s: %s (stages %s)", res.status.value, out.message,
                       ", ".join(f"{k} {v:.2f} s" for k, v in res.stage_times.items()))
         if res.status == Stage.SUCCEEDED:
@@ -340,11 +390,6 @@ class GraspSupervisorNode:
             self.server.set_preempted(out, out.message)
         else:
             self.server.set_aborted(out, out.message)
-
-
-def _finite(x):
-    x = float(x)
-    return x if math.isfinite(x) else float("nan")
 
 
 def main():

@@ -144,7 +144,12 @@ class ServoNode:
             self._send_zero()
             return
         self._last_fresh = now
-        det = self.detector.detect(rgb)
+        try:
+            det = self.detector.detect(rgb)
+        except ValueError as err:  # a frame FastOrient refuses (below its minimum size)
+            rospy.logerr_throttle(2.0, f"servo_node: image rejected: {err}")
+            self._send_zero()
+            return
         try:
             if self._stage is None:
                 self._stage = ServoStage(self.servo_config, self._intrinsics, self.cfg["depth"])

@@ -5,15 +5,21 @@ parameter of the grasp_supervisor node with the same name (``~servo_gain``, ``~l
 the stage timeouts are ``~timeout_reach`` ... ``~timeout_verify``; the arm's joint limits default
 to the UR10's (fastorient.sim.urdf_model) and can be given as ``~joint_lower`` / ``~joint_upper``
 lists of six radians. Unknown or malformed values raise ValueError naming the parameter.
+Every :class:`~fastorient.control.motion_executor.MotionConfig` field is ``~motion_<name>``
+(:func:`motion_config_from`). :func:`result_message` fills a fastorient/GraspResult from the
+supervisor's result.
 """
 from __future__ import annotations
 
 import dataclasses
 import math
 
+from fastorient.control.motion_executor import MotionConfig
 from fastorient.control.supervisor import Stage, SupervisorConfig, WORK_STAGES
+from fastorient.ros.node_params import Param, convert
 
 _SKIP = ("timeouts", "joint_lower", "joint_upper")
+MOTION_PREFIX = "motion_"
 
 
 def scalar_fields():
@@ -115,4 +121,45 @@ def describe(config):
     return ", ".join(parts)
 
 
-__all__ = ["config_from", "defaults", "describe", "scalar_fields", "timeout_names", "Stage"]
+def motion_config_from(get):
+    """MotionConfig from ``~motion_<field>`` parameters (``get(name, default)``).
+
+    Raises:
+        ValueError: a value that is not a number (the message names the parameter).
+    """
+    base = MotionConfig()
+    values = {}
+    for f in dataclasses.fields(MotionConfig):
+        default = getattr(base, f.name)
+        values[f.name] = convert(MOTION_PREFIX + f.name, Param(default, float),
+                                 get("~" + MOTION_PREFIX + f.name, default))
+    return MotionConfig(**values)
+
+
+def _finite(x):
+    x = float(x)
+    return x if math.isfinite(x) else float("nan")
+
+
+def result_message(res, reason_override, out):
+    """Fill ``out`` (a fastorient/GraspResult) from the supervisor's GraspResult ``res``; return it.
+
+    ``reason_override`` (if not None) is the message instead of the supervisor's reason.
+    """
+    out.success = bool(res.success)
+    out.stage = res.failed_stage.value if res.failed_stage is not None else Stage.VERIFY.value
+    out.message = reason_override or res.reason or "lifted and held"
+    out.estimated_object_angle = _finite(res.object_angle)
+    out.gripper_angle = _finite(res.gripper_angle)
+    out.wrist_rotation = _finite(res.wrist_rotation)
+    out.is_round = bool(res.is_round)
+    out.servo_iterations = int(res.servo_iterations)
+    out.servo_converged = bool(res.servo_converged)
+    out.lift_height = _finite(res.lift_height)
+    out.stage_names = list(res.stage_times)
+    out.stage_durations = [float(v) for v in res.stage_times.values()]
+    return out
+
+
+__all__ = ["config_from", "defaults", "describe", "motion_config_from", "result_message", "scalar_fields",
+           "timeout_names", "Stage", "MOTION_PREFIX"]

@@ -7,9 +7,11 @@ wrist camera. The object's frame has z up; it rests on the table with its lowest
 the surface (:func:`spawn_object` computes the height from the parts).
 
 The paper's five simulated objects come first (``banana``, ``orange``, ``red_bottle``,
-``blue_mug``, ``red_tool``), then more of its 26 objects, among them grayscale ones (``spoon``,
-``cup``, ``marker``, ``phone``, ``remote``) and round ones (``orange``, ``apple``, ``can``, ``cup``,
-``blue_mug``). Sizes and masses are those of the everyday objects.
+``blue_mug``, ``red_tool``), then the rest of its 26 objects of daily living (the paper shows them
+in a photograph without names; these are the project's stand-ins), among them grayscale ones
+(``spoon``, ``cup``, ``marker``, ``phone``, ``remote``, ``fork``, ``knife``, ``stapler``) and
+round ones (``orange``, ``apple``, ``can``, ``cup``, ``blue_mug``, ``tape_roll``,
+``water_bottle``, the last standing upright). Sizes and masses are those of the everyday objects.
 
 Usage::
 
@@ -212,8 +214,48 @@ def _catalogue() -> dict[str, ObjectSpec]:
             _cyl_x(0.009, 0.10, -0.015, WHITE),
             _cyl_x(0.0095, 0.03, 0.05, (0.05, 0.55, 0.15, 1.0)),
         ), mass=0.02, half_length=0.065, grayscale=True),
-    ]
+    ] + _more_objects()
     return {spec.name: spec for spec in specs}
+
+
+def _more_objects() -> list[ObjectSpec]:
+    """The last nine of the paper's 26: cutlery, a stapler, cases, a standing bottle, a roll."""
+    navy, orange, green = (0.10, 0.15, 0.38, 1.0), (0.95, 0.45, 0.05, 1.0), (0.15, 0.55, 0.15, 1.0)
+    return [
+        ObjectSpec("fork", (
+            Part("box", (0.055, 0.0055, 0.0015), (-0.035, 0, 0), rgba=STEEL),
+            Part("box", (0.022, 0.012, 0.0015), (0.04, 0, 0), rgba=STEEL),
+        ), mass=0.04, half_length=0.09, grayscale=True, center=(-0.0025, 0, 0)),
+        ObjectSpec("knife", (
+            Part("box", (0.05, 0.009, 0.006), (-0.05, 0, 0), rgba=BLACK),
+            Part("box", (0.06, 0.01, 0.0012), (0.06, 0, -0.0048), rgba=STEEL),
+        ), mass=0.06, half_length=0.11, grayscale=True, center=(0.01, 0, 0)),
+        ObjectSpec("stapler", (
+            Part("box", (0.075, 0.018, 0.006), rgba=(0.35, 0.35, 0.37, 1.0)),
+            Part("box", (0.068, 0.015, 0.009), (0.004, 0, 0.015), rgba=BLACK),
+        ), mass=0.25, half_length=0.075, grayscale=True),
+        ObjectSpec("glasses_case", (Part("box", (0.078, 0.03, 0.02), rgba=navy),),
+                   mass=0.08, half_length=0.078),
+        ObjectSpec("water_bottle", (
+            Part("cylinder", (0.034, 0.19), (0, 0, 0.095), rgba=(0.30, 0.62, 0.92, 1.0)),
+            Part("cylinder", (0.016, 0.02), (0, 0, 0.20), rgba=WHITE),
+        ), mass=0.5, round=True, axis=(0.0, 0.0, 1.0), half_length=0.105, center=(0, 0, 0.105)),
+        ObjectSpec("tape_roll", (
+            Part("cylinder", (0.045, 0.025), (0, 0, 0.0125), rgba=(0.86, 0.80, 0.62, 1.0)),
+            Part("cylinder", (0.03, 0.002), (0, 0, 0.025), rgba=(0.55, 0.40, 0.25, 1.0)),
+        ), mass=0.1, round=True, half_length=0.045),
+        ObjectSpec("wallet", (Part("box", (0.06, 0.04, 0.01), rgba=(0.40, 0.22, 0.10, 1.0)),),
+                   mass=0.1, half_length=0.06),
+        ObjectSpec("carrot", (
+            Part("capsule", (0.015, 0.11), (0, 0, 0), _ALONG_X, orange),
+            Part("capsule", (0.009, 0.03), (-0.085, 0, 0.002), _ALONG_X, orange),
+            Part("box", (0.02, 0.008, 0.004), (0.088, 0, 0), rgba=green),
+        ), mass=0.07, half_length=0.11),
+        ObjectSpec("glue_stick", (
+            _cyl_x(0.012, 0.07, -0.015, WHITE),
+            _cyl_x(0.0125, 0.03, 0.035, orange),
+        ), mass=0.03, half_length=0.055, grayscale=True),
+    ]
 
 
 OBJECTS: dict[str, ObjectSpec] = _catalogue()

@@ -1,7 +1,12 @@
 """FastOrient: the target object's orientation and the gripper angle from RGB frames.
 
 ``FastOrient.detect`` runs Algorithm 1 of the paper on one frame, ``FastOrient.estimate`` over
-several (the paper uses 15) and takes the median.
+several (the paper uses 15) and takes the median (``FastOrient.combine`` does the median from
+detections already made).
+
+Garbage is not an object (:mod:`fastorient.vision.evidence`): a frame smaller than 32x32 is
+rejected with ``ValueError``, and a target that does not stand out from the ring around it by
+more than a few times the pixel noise (random bytes, at any frame size) is not found.
 
 Paper mode (``Params(mode="paper")``), at full resolution::
 
@@ -28,6 +33,7 @@ import cv2
 import numpy as np
 
 from fastorient.vision import steps
+from fastorient.vision.evidence import check_frame_size, stands_out
 from fastorient.vision.axial import axial_median, axial_spread, plain_median, plain_spread
 from fastorient.vision.params import Params
 
@@ -97,7 +103,8 @@ class Estimate:
 
 
 def validate_rgb(rgb) -> np.ndarray:
-    """Check that ``rgb`` is an HxWx3 uint8 image; return it C-contiguous.
+    """Check that ``rgb`` is an HxWx3 uint8 image of at least MIN_FRAME_SIDE pixels a side;
+    return it C-contiguous.
 
     Raises:
         ValueError: saying what was expected and what came.
@@ -113,6 +120,7 @@ def validate_rgb(rgb) -> np.ndarray:
         raise ValueError(f"expected 3 channels (RGB), got {rgb.shape[2]}{extra}")
     if rgb.shape[0] == 0 or rgb.shape[1] == 0:
         raise ValueError(f"expected a non-empty image, got shape {rgb.shape}")
+    check_frame_size(rgb.shape)
     return np.ascontiguousarray(rgb)
 
 
@@ -140,7 +148,11 @@ class FastOrient:
         Returns:
             ``(mask, scale)``: uint8 0/255 mask and the scale it was computed at.
         """
-        rgb = validate_rgb(rgb)
+        mask, _, scale = self._segment(validate_rgb(rgb))
+        return mask, scale
+
+    def _segment(self, rgb: np.ndarray) -> Tuple[np.ndarray, np.ndarray, float]:
+        """``(mask, working image, scale)`` of a validated frame."""
         p = self.params
         work, scale = self._working_image(rgb)
         n_pixels = work.shape[0] * work.shape[1]
@@ -159,7 +171,7 @@ class FastOrient:
             mask = steps.open_close(mask, p.kernel(p.open_kernel, scale),
                                     p.kernel(p.close_kernel, scale))
             # holes are filled by taking outer contours (steps.contour_regions)
-        return mask, scale
+        return mask, work, scale
 
     def detect(self, rgb: np.ndarray, search_mask: Optional[np.ndarray] = None) -> Detection:
         """Find the target nearest the image centre and its orientation in one frame.
@@ -171,17 +183,19 @@ class FastOrient:
                 pose; a region with no pixel in it is not a candidate. ``None``: anywhere.
 
         Returns:
-            A :class:`Detection`; ``found=False`` when nothing passes the area filter.
+            A :class:`Detection`; ``found=False`` when nothing passes the area filter, or when
+            the region nearest the centre does not stand out from its surroundings by more than
+            ``evidence.MIN_CONTRAST`` times the pixel noise (noise, not an object).
 
         Raises:
-            ValueError: wrong type, dtype, shape or channel count, or an empty array, or a
-                ``search_mask`` of another size.
+            ValueError: wrong type, dtype, shape or channel count, a frame smaller than
+                ``evidence.MIN_FRAME_SIDE`` on a side, or a ``search_mask`` of another size.
         """
         rgb = validate_rgb(rgb)
         p = self.params
         height, width = rgb.shape[:2]
         search = _search_mask(search_mask, (height, width))
-        mask, scale = self.segment(rgb)
+        mask, work, scale = self._segment(rgb)
         n_pixels = mask.shape[0] * mask.shape[1]
         min_area = p.pixels(p.min_area_fraction, n_pixels)
         size = (mask.shape[1], mask.shape[0])
@@ -192,17 +206,21 @@ class FastOrient:
             if search is not None:
                 candidates = [r for r in candidates if _label_in(labels, r, search)]
             target = steps.select_target(candidates, size)
-            if target is not None:
+            if target is not None and stands_out(work, _label_roi(labels, target), target.bbox):
                 steps.region_shape(labels, target)
                 full_mask, bbox = self._full_mask(labels, target, scale, (height, width))
+            else:
+                target = None
         else:
             candidates = steps.contour_regions(mask, min_area,
                                                p.pixels(p.max_area_fraction, n_pixels))
             if search is not None:
                 candidates = [r for r in candidates if _contour_in(r, search)]
             target = steps.select_target(candidates, size)
-            if target is not None:
+            if target is not None and stands_out(work, _contour_roi(target), target.bbox):
                 full_mask, bbox = self._contour_mask(target.contour, scale, (height, width))
+            else:
+                target = None
         if target is None:
             return Detection(found=False, mask=np.zeros((height, width), bool))
         area = int(cv2.countNonZero(full_mask))
@@ -247,7 +265,28 @@ class FastOrient:
             iterator = iter(frames)
         except TypeError:
             raise ValueError(f"expected an iterable of frames, got {type(frames).__name__}")
-        detections = [self.detect(frame, search_mask) for frame in iterator]
+        return self.combine(self.detect(frame, search_mask) for frame in iterator)
+
+    def combine(self, detections: Iterable[Detection]) -> Estimate:
+        """The estimate of several frames from their detections (what :meth:`estimate` does
+        after detecting): the median orientation over the detections with a target.
+
+        A caller that detects frame by frame (a ROS node) keeps only the detections -- with
+        ``mask=None`` if it does not need them -- instead of the frames.
+
+        Args:
+            detections: :class:`Detection` objects, in frame order.
+
+        Returns:
+            An :class:`Estimate` over them; ``found=False`` when none had a target.
+
+        Raises:
+            ValueError: an item is not a Detection.
+        """
+        detections = list(detections)
+        for d in detections:
+            if not isinstance(d, Detection):
+                raise ValueError(f"expected fastorient.Detection objects, got {type(d).__name__}")
         hits = [d for d in detections if d.found]
         if not hits:
             return Estimate(found=False, detections=detections, n_frames=len(detections))
@@ -324,17 +363,28 @@ def _search_mask(search_mask, shape: Tuple[int, int]) -> Optional[np.ndarray]:
         cv2.compare(m, 0, cv2.CMP_GT)
 
 
-def _contour_in(region: steps.Region, search: np.ndarray) -> bool:
-    """Whether the filled contour of ``region`` has a pixel in ``search`` (working scale)."""
+def _contour_roi(region: steps.Region) -> np.ndarray:
+    """The filled contour of ``region`` over its bounding box (uint8 0/255, working scale)."""
     x, y, w, h = region.bbox
     roi = np.zeros((h, w), np.uint8)
     cv2.drawContours(roi, [region.contour - np.array([x, y], dtype=region.contour.dtype)], -1, 255,
                      thickness=cv2.FILLED)
-    return cv2.countNonZero(cv2.bitwise_and(roi, search[y:y + h, x:x + w])) > 0
+    return roi
+
+
+def _label_roi(labels: np.ndarray, region: steps.Region) -> np.ndarray:
+    """The labelled region over its bounding box (uint8 0/255)."""
+    x, y, w, h = region.bbox
+    return cv2.compare(labels[y:y + h, x:x + w], region.label, cv2.CMP_EQ)
+
+
+def _contour_in(region: steps.Region, search: np.ndarray) -> bool:
+    """Whether the filled contour of ``region`` has a pixel in ``search`` (working scale)."""
+    x, y, w, h = region.bbox
+    return cv2.countNonZero(cv2.bitwise_and(_contour_roi(region), search[y:y + h, x:x + w])) > 0
 
 
 def _label_in(labels: np.ndarray, region: steps.Region, search: np.ndarray) -> bool:
     """Whether the labelled region has a pixel in ``search``."""
     x, y, w, h = region.bbox
-    roi = cv2.compare(labels[y:y + h, x:x + w], region.label, cv2.CMP_EQ)
-    return cv2.countNonZero(cv2.bitwise_and(roi, search[y:y + h, x:x + w])) > 0
+    return cv2.countNonZero(cv2.bitwise_and(_label_roi(labels, region), search[y:y + h, x:x + w])) > 0

@@ -32,7 +32,7 @@ sees a new ``seq`` and reports it in ``Observation.done_seq`` or ``failed_seq``.
 a discrete motion is running.
 
 Safety rules: a frame that is stale (older than ``stale_after``), repeated (same ``frame_seq``),
-from the future or malformed never produces motion; a camera stale for ``stale_timeout`` aborts;
+from the future, malformed or smaller than FastOrient's minimum (32x32) never produces motion; a camera stale for ``stale_timeout`` aborts;
 every stage has a timeout and so has the whole grasp; joints near their limits abort.
 """
 from __future__ import annotations
@@ -50,6 +50,7 @@ from fastorient.control.supervisor.look import LookStages
 from fastorient.control.supervisor.types import (Command, CommandKind, GraspResult, Observation, Stage,
                                                  TERMINAL, WORK_STAGES)
 from fastorient.control.wrist import WristLimits, wrist_target
+from fastorient.vision.evidence import MIN_FRAME_SIDE
 
 
 def library_wrist_rule(gripper_angle: float, wrist_now: float, limits: WristLimits = WristLimits()) -> float:
@@ -266,7 +267,7 @@ class GraspSupervisor(LookStages, GraspStages):
         if not math.isfinite(stamp) or t - stamp > self.config.stale_after or stamp > t + 1e-6:
             return None
         if not (isinstance(rgb, np.ndarray) and rgb.dtype == np.uint8 and rgb.ndim == 3
-                and rgb.shape[2] == 3 and rgb.shape[0] > 0 and rgb.shape[1] > 0):
+                and rgb.shape[2] == 3 and min(rgb.shape[:2]) >= MIN_FRAME_SIDE):
             return None
         if obs.intrinsics is not None and (rgb.shape[1], rgb.shape[0]) != (obs.intrinsics.width,
                                                                              obs.intrinsics.height):
