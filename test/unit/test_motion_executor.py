@@ -113,15 +113,17 @@ def test_a_pose_that_comes_back_after_a_gap_finishes_the_move():
     assert ex.done_seq == 1 and "INSERT done" in ex.message
 
 
-def test_wrist_rotation_sends_the_target_once_and_is_done_when_the_wrist_is_there():
+def test_wrist_rotation_sends_the_target_until_the_wrist_is_there():
+    # Sent on every tick while it runs: a bridge that stopped (a watchdog) has dropped its target.
     ex = MotionExecutor()
     cmd = Command(CommandKind.ROTATE_WRIST, Stage.ORIENT, 3, wrist_angle=1.0)
     act = ex.step(cmd, 0.0, wrist_angle=0.2)
     assert act.wrist_target == 1.0
     hold = Command(CommandKind.HOLD, Stage.ORIENT, 3)
-    assert ex.step(hold, 0.1, wrist_angle=0.6).wrist_target is None and ex.done_seq == -1
-    ex.step(hold, 0.2, wrist_angle=1.0 - 0.5 * ex.config.wrist_tolerance)
-    assert ex.done_seq == 3
+    assert ex.step(hold, 0.1, wrist_angle=0.6).wrist_target == 1.0 and ex.done_seq == -1
+    last = ex.step(hold, 0.2, wrist_angle=1.0 - 0.5 * ex.config.wrist_tolerance)
+    assert ex.done_seq == 3 and last.wrist_target is None
+    assert ex.step(hold, 0.3, wrist_angle=1.0).wrist_target is None
 
 
 def test_gripper_goal_is_done_when_its_own_result_comes():

@@ -193,6 +193,10 @@ class MotionExecutor:
                 self._finish(True, "wrist turned")
             elif t - self._t0 > c.wrist_timeout:
                 self._finish(False, f"wrist not at its target after {c.wrist_timeout:g} s")
+            else:
+                # Sent again on every tick: the bridge drops its target when it stops (a
+                # joint_states or twist watchdog), and a one-shot target would then be lost.
+                act.wrist_target = float(a.wrist_angle)
         else:  # a gripper goal
             if gripper_result is not None and gripper_result.seq == a.seq:
                 self.gripper = gripper_result
