@@ -37,4 +37,5 @@
 # max_pixels: 8294400          # larger images (width * height) are rejected; 3840x2160
 # estimate_timeout: 5.0        # [s] the estimate service's timeout when the request says 0
 # buff_size: 16777216          # [bytes] subscriber receive buffer (start-up only)
+# image_transport: raw        # raw: image_raw; compressed: image_raw/compressed, JPEG or PNG (start-up only)
 # statistics_period: 1.0       # [s] ~statistics publishing period (start-up only)

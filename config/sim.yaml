@@ -54,6 +54,7 @@ grasp_supervisor:
   # world_frame: world       # the frame of surface_z
   # gripper_action: gripper_controller/gripper_cmd  # control_msgs/GripperCommand action
   # servo_enable_service: servo_node/enable  # switched off while a goal runs; "" = none
+  # image_transport: raw     # raw: wrist_camera/image_raw; compressed: wrist_camera/image_raw/compressed
   # retry_backoff: 0.1       # [m] nothing in view: back off along the optical axis once and look again
   # object_centre_height: 0.02  # [m] a lying object's centre above the table (distance from the table plane)
   # default_depth: 0.25      # [m] camera-to-object distance when the pose or the table is unknown

@@ -7,6 +7,7 @@
   <arg name="config" default="$(find fastorient)/config/fastorient.yaml" doc="private parameters (YAML)"/>
   <arg name="mode" default="improved" doc="improved or paper"/>
   <arg name="max_age" default="0.5" doc="[s] older frames are dropped"/>
+  <arg name="image_transport" default="raw" doc="raw: read image; compressed: read image/compressed (JPEG or PNG)"/>
   <arg name="respawn" default="true" doc="restart fastorient_node if it dies (it holds no state: an estimate request in progress fails, the next one works)"/>
   <arg name="respawn_delay" default="1.0" doc="[s] wait before restarting it"/>
 
@@ -16,6 +17,7 @@
       <rosparam command="load" file="$(arg config)"/>
       <param name="mode" value="$(arg mode)"/>
       <param name="max_age" value="$(arg max_age)" type="double"/>
+      <param name="image_transport" value="$(arg image_transport)"/>
       <remap from="image_raw" to="$(arg image)"/>
     </node>
   </group>

@@ -60,6 +60,22 @@ _MATRICES = {  # key -> (rows, cols); None = any
 DEFAULT_URL = "file://${ROS_HOME}/camera_info/${NAME}.yaml"
 
 
+def calibration_url(camera_info_url=None, calibration_file=None):
+    """The URL a camera uses: ``~camera_info_url``, else its alias ``~calibration_file``, else
+    camera_info_manager's :data:`DEFAULT_URL` (the one home of the default)."""
+    return camera_info_url or calibration_file or DEFAULT_URL
+
+
+def check_camera_name(name):
+    """camera_info_manager's rule for camera names: non-empty, letters, digits and ``_`` only.
+
+    Raises:
+        ValueError: the name breaks it (as a node_params check: the node names the parameter).
+    """
+    if not name or not all(c.isalnum() or c == "_" for c in name) or not name.isascii():
+        raise ValueError("must be a non-empty name of letters, digits and _ (camera_info_manager's rule)")
+
+
 def ros_home():
     """``$ROS_HOME``, else ``~/.ros`` (as roslib and camera_info_manager resolve it)."""
     return os.environ.get("ROS_HOME") or os.path.join(os.path.expanduser("~"), ".ros")

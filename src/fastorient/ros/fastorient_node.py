@@ -1,13 +1,17 @@
 """fastorient_node: image_raw -> FastOrient -> orientation, debug_image and the estimate service.
 
-Subscribes ``image_raw`` (sensor_msgs/Image, rgb8 or bgr8) with ``queue_size=1`` and a receive
+Subscribes ``image_raw`` (sensor_msgs/Image, rgb8 or bgr8) or, with ``~image_transport:
+compressed`` (image_transport's parameter and values), ``image_raw/compressed``
+(sensor_msgs/CompressedImage, JPEG or PNG, as image_transport's compressed plugin publishes it:
+the base topic is resolved first, so a remap of ``image_raw`` carries over), with ``queue_size=1`` and a receive
 buffer of ``~buff_size`` bytes (16 MB: several 640x480 frames). rospy reads up to buff_size bytes
 per socket read and keeps only the newest complete message of what it read; with its default of
 64 KB it reads one frame at a time and queue_size=1 never drops anything, so a slow detector
 would fall ever further behind. Frames older than ``~max_age`` when they arrive are dropped and
 counted (``dropped_stale``), and so are frames stamped more than ``~max_future`` ahead of the
 node's clock (``dropped_future``: a camera with a wrong clock, or a forged stamp, must not
-pass the age check).
+pass the age check). Compressed frames are checked against the same ages and counted in the same
+statistics; one that cannot be decoded is a malformed image.
 
 Publishes, for every frame it processes, ``orientation`` (fastorient/Orientation, same header as
 the image); ``debug_image`` (the overlay, rgb8; drawn only while someone subscribes); and
@@ -35,10 +39,11 @@ from sensor_msgs.msg import Image
 
 from fastorient import FastOrient
 from fastorient.msg import FrameStatistics, Orientation
-from fastorient.ros import orientation_message
-from fastorient.ros.node_params import Param, convert, positive, read_params
+from fastorient.ros import image_topic, orientation_message
+from fastorient.ros.compressed_image import TRANSPORTS, decoder_for
+from fastorient.ros.node_params import Param, convert, one_of, positive, read_params
 from fastorient.ros.param_conversion import field_names, params_from, to_ros_value
-from fastorient.ros.image_conversion import DEFAULT_MAX_PIXELS, ImageRejected, image_to_rgb, rgb_to_image
+from fastorient.ros.image_conversion import DEFAULT_MAX_PIXELS, ImageRejected, rgb_to_image
 from fastorient.srv import EstimateOrientation, EstimateOrientationResponse
 from fastorient.vision.overlay import draw_overlay
 
@@ -55,6 +60,7 @@ STARTUP_PARAMS = {
     "buff_size": Param(2 ** 24, int, positive, "[bytes] image subscriber buffer (rospy's default drops no frames)"),
     "statistics_period": Param(1.0, float, positive, "[s] ~statistics period"),
     "max_future": Param(0.1, float, positive, "[s] frames stamped further ahead of this node's clock are dropped"),
+    "image_transport": Param("raw", str, one_of(*TRANSPORTS), "raw: image_raw; compressed: image_raw/compressed"),
 }
 MAX_ESTIMATE_FRAMES = 1000
 MAX_ESTIMATE_TIMEOUT = 3600.0  # [s] a longer request is a mistake (and overflows Event.wait)
@@ -93,7 +99,7 @@ class FastOrientNode:
         rospy.loginfo("fastorient_node: %s", self._describe())
         startup = read_params(STARTUP_PARAMS, rospy.get_param, "fastorient_node", rospy.loginfo)
         self.buff_size, self.stats_period = startup["buff_size"], startup["statistics_period"]
-        self.max_future = startup["max_future"]
+        self.max_future, self.transport = startup["max_future"], startup["image_transport"]
 
         self.stats = FrameStatistics()
         self._times = collections.deque(maxlen=1000)
@@ -117,8 +123,11 @@ class FastOrientNode:
 
         self._reconfigure_server = Server(FastOrientConfig, self._reconfigure)
         self.estimate_srv = rospy.Service("estimate", EstimateOrientation, self._estimate)
-        self.image_sub = rospy.Subscriber("image_raw", Image, self._on_image, queue_size=1,
-                                          buff_size=self.buff_size, tcp_nodelay=True)
+        self._to_rgb = decoder_for(self.transport)  # both set before the first callback can run
+        self._image_name = image_topic.topic_for("image_raw", self.transport)[0]
+        self.image_sub = image_topic.subscribe("image_raw", self.transport, self._on_image, queue_size=1,
+                                               buff_size=self.buff_size, tcp_nodelay=True)
+        rospy.loginfo("fastorient_node: reading %s (%s)", self._image_name, self.transport)
         self._stats_timer = rospy.Timer(rospy.Duration(self.stats_period), self._publish_stats)
 
     # ---------------------------------------------------------------- parameters
@@ -175,7 +184,8 @@ class FastOrientNode:
         now = rospy.Time.now()
         if header.stamp.is_zero():
             if not self._warned_zero_stamp:
-                rospy.logwarn("fastorient_node: image_raw has zero stamps; ~max_age cannot be applied")
+                rospy.logwarn("fastorient_node: %s has zero stamps; ~max_age cannot be applied",
+                              self._image_name)
                 self._warned_zero_stamp = True
         else:
             age = (now - header.stamp).to_sec()
@@ -192,7 +202,7 @@ class FastOrientNode:
                                        "%.3f s); %d stale so far" % (age, self.max_age, self.stats.dropped_stale))
                 return
         try:
-            rgb = image_to_rgb(msg, self.max_pixels)
+            rgb = self._to_rgb(msg, self.max_pixels)
         except ImageRejected as err:
             self._reject(header, str(err))
             return

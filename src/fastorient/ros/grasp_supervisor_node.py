@@ -12,7 +12,9 @@ and every new wrist frame, and sends what the executor says:
     wrist_command    std_msgs/Float64 (rad, wrist_3 target) -> arm_bridge_node
     ~gripper_action  control_msgs/GripperCommandAction (default gripper_controller/gripper_cmd)
 
-It reads ``wrist_camera/image_raw`` + ``camera_info``, ``joint_states`` (the wrist angle, the
+It reads ``wrist_camera/image_raw`` (or ``wrist_camera/image_raw/compressed`` with
+``~image_transport: compressed``; an undecodable frame is rejected like a malformed one: no
+frame, so nothing moves on it) + ``camera_info``, ``joint_states`` (the wrist angle, the
 joint-limit check, the finger gap when the gripper's joints are in it) and tf (``~world_frame``
 -> ``~camera_frame``, from robot_state_publisher). The table top is the parameter
 ``~surface_z`` (in ``~world_frame``). Nothing here calls a simulator service: the grasp starts
@@ -41,7 +43,7 @@ import rospy
 import tf2_ros
 from control_msgs.msg import GripperCommandAction, GripperCommandGoal
 from geometry_msgs.msg import TwistStamped
-from sensor_msgs.msg import CameraInfo, Image, JointState
+from sensor_msgs.msg import CameraInfo, JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
@@ -51,9 +53,10 @@ from fastorient.control.motion_executor import MotionExecutor
 from fastorient.control.supervisor import GraspSupervisor, GripperState, Observation, Stage
 from fastorient.control.supervisor.gate import MotionGate, goal_timeout
 from fastorient.msg import GraspAction, GraspFeedback, GraspResult
-from fastorient.ros import supervisor_params
-from fastorient.ros.image_conversion import ImageRejected, image_to_rgb
-from fastorient.ros.node_params import Param, finite, positive, read_params
+from fastorient.ros import image_topic, supervisor_params
+from fastorient.ros.compressed_image import TRANSPORTS, decoder_for
+from fastorient.ros.image_conversion import ImageRejected
+from fastorient.ros.node_params import Param, finite, one_of, positive, read_params
 from fastorient.ros.param_conversion import field_names, params_from
 from fastorient.ros.pose_conversion import quaternion_to_rot
 
@@ -74,6 +77,7 @@ NODE_PARAMS = {
     "finger_joints": Param(["left_finger_joint", "right_finger_joint"], list,
                            doc="prismatic finger joints (their sum is the gap); [] = none reported"),
     "buff_size": Param(2 ** 24, int, positive, "[bytes] image subscriber buffer"),
+    "image_transport": Param("raw", str, one_of(*TRANSPORTS), "raw or compressed (<image>/compressed)"),
 }
 
 class GraspSupervisorNode:
@@ -120,8 +124,9 @@ class GraspSupervisorNode:
         self.wrist_pub = rospy.Publisher("wrist_command", Float64, queue_size=1)
         self.gripper = actionlib.SimpleActionClient(node["gripper_action"], GripperCommandAction)
         self._gate = MotionGate(self._stop_now)
-        rospy.Subscriber("wrist_camera/image_raw", Image, self._on_image, queue_size=1,
-                         buff_size=int(node["buff_size"]), tcp_nodelay=True)
+        self._to_rgb = decoder_for(node["image_transport"])
+        image_topic.subscribe("wrist_camera/image_raw", node["image_transport"], self._on_image, queue_size=1,
+                              buff_size=int(node["buff_size"]), tcp_nodelay=True)
         rospy.Subscriber("wrist_camera/camera_info", CameraInfo, self._on_info, queue_size=1)
         rospy.Subscriber("joint_states", JointState, self._on_joints, queue_size=1)
         self.server = actionlib.SimpleActionServer("grasp", GraspAction, execute_cb=self._execute,
@@ -133,7 +138,7 @@ class GraspSupervisorNode:
     # -------------------------------------------------------------- inputs
     def _on_image(self, msg):
         try:
-            rgb = image_to_rgb(msg)
+            rgb = self._to_rgb(msg)
         except ImageRejected as err:
             rospy.logerr_throttle(2.0, f"grasp_supervisor: image rejected: {err}")
             return
