@@ -94,7 +94,7 @@ def overlay(world, record: dict, detectors: dict):
     if true.any() and math.isfinite(angle):
         ys, xs = np.nonzero(true)
         c = (xs.mean(), ys.mean())
-        d = 0.45 * max(xs.ptp(), ys.ptp(), 20)
+        d = 0.45 * max(np.ptp(xs), np.ptp(ys), 20)
         p0 = (int(c[0] - d * math.cos(angle)), int(c[1] + d * math.sin(angle)))
         p1 = (int(c[0] + d * math.cos(angle)), int(c[1] - d * math.sin(angle)))
         cv2.line(img, p0, p1, (255, 255, 255), 1, cv2.LINE_AA)
