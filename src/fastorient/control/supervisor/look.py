@@ -58,7 +58,6 @@ class LookStages:
             self._decided_on = est  # decide once tf gives the pose again (ORIENT's timeout bounds it)
             return self._hold("waiting for the camera pose (tf)")
         self._decided_on = None
-        self.estimate = est
         hits = [d for d in est.detections if d.found]
         self.last_detection = hits[-1] if hits else est.detections[-1]
         self._info.found = bool(est.found)
@@ -75,6 +74,10 @@ class LookStages:
             back = np.asarray(obs.camera_position, dtype=float) - rot[:, 2] * cfg.retry_backoff
             return self._move(CommandKind.BACKOFF, back, rot, cfg.pregrasp_speed,
                               f"back off {cfg.retry_backoff * 100:.0f} cm and look again")
+        # Only the look the grasp is decided on is the estimate (not one given up for a look
+        # from farther back): its detections are of the frames taken since the last motion, the
+        # ones a picture of ORIENT draws them on.
+        self.estimate = est
         if not est.found:
             where = f" within {cfg.target_max_range:g} m on the table" if cfg.target_max_range else ""
             return self._finish(Stage.ABORTED, t, f"nothing in view: FastOrient found no target{where} in "

@@ -107,7 +107,7 @@ class GraspSupervisor(LookStages, GraspStages):
         self.stage = Stage.IDLE
         self.result: Optional[GraspResult] = None
         self.last_detection = None       # the newest Detection (for overlays and feedback)
-        self.estimate = None             # the ORIENT Estimate
+        self.estimate = None             # the ORIENT Estimate (of the look decided on, not of one backed off from)
         self.servo_stage: Optional[ServoStage] = None
         self._seq = 0
         self._pending: Optional[Command] = None   # the discrete motion in progress
