@@ -1,0 +1,81 @@
+"""Improved mode's binarisation: the pixels that fit none of the background models.
+
+Split out of :mod:`fastorient.vision.steps`, which re-exports :func:`foreground_mask`.
+"""
+from __future__ import annotations
+
+from typing import Sequence
+
+import cv2
+import numpy as np
+
+from fastorient.vision.background import BackgroundModel
+
+
+def _ellipse(diameter: int) -> np.ndarray:
+    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (diameter, diameter))
+
+
+def _band(coords: np.ndarray, low, high) -> np.ndarray:
+    low = (low[0] / 2.0, 128.0 + low[1], 128.0 + low[2])
+    high = (high[0] / 2.0, 128.0 + high[1], 128.0 + high[2])
+    low = tuple(float(np.clip(np.floor(v), 0, 255)) for v in low)
+    high = tuple(float(np.clip(np.ceil(v), 0, 255)) for v in high)
+    return cv2.inRange(coords, low, high)
+
+
+def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
+                    min_weak_area: int = 0) -> np.ndarray:
+    """Pixels that fit none of the background models (improved mode's binarisation).
+
+    Replaces the paper's paint + Otsu(S) AND Otsu(V): a grayscale object differs from a coloured
+    background in chromaticity and from a gray one in brightness, so nothing needs painting.
+    A pixel with a background's chromaticity is
+
+    - background when its brightness is within the border's own texture band;
+    - *ambiguous* when it is darker (down to ``shadow_ratio``) or brighter (up to
+      ``highlight_ratio``) than that: a shadow or a highlight -- or a gray object on a gray
+      floor. An ambiguous region that touches a clear foreground region is that object's
+      shadow (cast shadows start at their caster) and stays background; one that stands alone
+      is an object. This keeps shadows out of the target yet finds a gray mug on concrete,
+      which a plain shadow band would erase.
+
+    Each model is one affine ``cv2.transform`` into its frame (uint8, brightness halved to fit
+    0..255, chroma offset by 128) and two ``cv2.inRange``; the ambiguous regions are labelled only
+    when there are at least ``min_weak_area`` ambiguous pixels.
+
+    Args:
+        rgb: HxWx3 uint8.
+        models: from :func:`background_models`.
+        min_weak_area: smallest number of ambiguous pixels worth labelling.
+
+    Returns:
+        uint8 0/255 mask of the foreground.
+    """
+    band_bg = texture_bg = None
+    for m in models:
+        affine = np.zeros((3, 4), np.float64)
+        affine[0, :3] = m.frame[0] / 2.0
+        affine[1:, :3] = m.frame[1:]
+        affine[1:, 3] = 128.0
+        coords = cv2.transform(rgb, affine)
+        bg = _band(coords, m.low, m.high)
+        tex = _band(coords, (m.texture_low, m.low[1], m.low[2]),
+                    (m.texture_high, m.high[1], m.high[2]))
+        band_bg = bg if band_bg is None else cv2.bitwise_or(band_bg, bg)
+        texture_bg = tex if texture_bg is None else cv2.bitwise_or(texture_bg, tex)
+    strong = cv2.bitwise_not(band_bg)
+    weak = cv2.bitwise_and(band_bg, cv2.bitwise_not(texture_bg))
+    if cv2.countNonZero(weak) < max(1, min_weak_area):
+        return strong
+    weak = cv2.morphologyEx(weak, cv2.MORPH_OPEN, _ellipse(3))
+    n, labels = cv2.connectedComponentsWithAlgorithm(weak, 8, cv2.CV_32S, cv2.CCL_GRANA)
+    if n <= 1:
+        return strong
+    # casters are clear foreground regions, not specks (terrazzo chips, noise)
+    casters = cv2.morphologyEx(strong, cv2.MORPH_OPEN, _ellipse(5))
+    touching = cv2.bitwise_and(cv2.dilate(casters, _ellipse(3)), weak)
+    keep = np.full(n, 255, np.uint8)
+    keep[0] = 0
+    keep[np.unique(labels[touching > 0])] = 0
+    return cv2.bitwise_or(strong, keep[labels])
