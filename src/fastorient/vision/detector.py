@@ -34,6 +34,9 @@ import numpy as np
 
 from fastorient.vision import steps
 from fastorient.vision.evidence import check_frame_size, stands_out
+from fastorient.vision.background import background_models, without_centre
+from fastorient.vision.foreground import edge_mask, foreground_mask
+from fastorient.vision.parts import split_touching
 from fastorient.vision.axial import axial_median, axial_spread, plain_median, plain_spread
 from fastorient.vision.params import Params
 
@@ -212,15 +215,9 @@ class FastOrient:
             else:
                 target = None
         else:
-            candidates = steps.contour_regions(mask, min_area,
-                                               p.pixels(p.max_area_fraction, n_pixels))
-            if search is not None:
-                candidates = [r for r in candidates if _contour_in(r, search)]
-            target = steps.select_target(candidates, size)
-            if target is not None and stands_out(work, _contour_roi(target), target.bbox):
+            target, candidates = self._improved_target(work, mask, scale, search)
+            if target is not None:
                 full_mask, bbox = self._contour_mask(target.contour, scale, (height, width))
-            else:
-                target = None
         if target is None:
             return Detection(found=False, mask=np.zeros((height, width), bool))
         area = int(cv2.countNonZero(full_mask))
@@ -242,6 +239,38 @@ class FastOrient:
             minor_axis=target.minor_axis / scale,
             n_regions=len(candidates),
         )
+
+    def _improved_target(self, work: np.ndarray, mask: np.ndarray, scale: float,
+                         search: Optional[np.ndarray]):
+        """``(target, candidates)`` of improved mode: the region nearest the centre that stands
+        out, from the first cue that has one: the colour mask (``mask``); the colour mask
+        without the border colours that are the centre's (a target reaching the border); the
+        edge cue (gray on gray)."""
+        p = self.params
+        n_pixels = mask.shape[0] * mask.shape[1]
+        min_area = p.pixels(p.min_area_fraction, n_pixels)
+        max_area = p.pixels(p.max_area_fraction, n_pixels)
+        size = (mask.shape[1], mask.shape[0])
+        close = p.kernel(p.close_kernel, scale)
+        candidates = []
+        for cue in ("colour", "centre", "edges"):
+            if cue == "centre":
+                models = without_centre(work, background_models(work, p))
+                if models is None:
+                    continue
+                mask = steps.open_close(foreground_mask(work, models, min_area),
+                                        p.kernel(p.open_kernel, scale), close)
+            elif cue == "edges":
+                # the opening is wider than an outline, so outlines that enclose nothing go
+                mask = edge_mask(work, p.border_fraction, close, close + 2)
+            found = steps.contour_regions(mask, min_area, max_area)
+            if search is not None:
+                found = [r for r in found if _contour_in(r, search)]
+            target = _nearest_standing_out(work, found, size)
+            if target is not None:
+                return split_touching(work, target, min_area, size, close), found
+            candidates = candidates or found
+        return None, candidates
 
     # ------------------------------------------------------------------ several frames
     def estimate(self, frames: Iterable[np.ndarray], search_mask: Optional[np.ndarray] = None) -> Estimate:
@@ -388,3 +417,17 @@ def _label_in(labels: np.ndarray, region: steps.Region, search: np.ndarray) -> b
     """Whether the labelled region has a pixel in ``search``."""
     x, y, w, h = region.bbox
     return cv2.countNonZero(cv2.bitwise_and(_label_roi(labels, region), search[y:y + h, x:x + w])) > 0
+
+
+#: Improved mode tries this many regions, nearest the centre first, for one that stands out.
+MAX_TRIES = 3
+
+
+def _nearest_standing_out(work: np.ndarray, candidates, size) -> Optional[steps.Region]:
+    """The region nearest the image centre, of the first :data:`MAX_TRIES`, that stands out."""
+    cx, cy = (size[0] - 1) / 2.0, (size[1] - 1) / 2.0
+    ranked = sorted(candidates, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)
+    for region in ranked[:MAX_TRIES]:
+        if stands_out(work, _contour_roi(region), region.bbox):
+            return region
+    return None

@@ -79,3 +79,48 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
     keep[0] = 0
     keep[np.unique(labels[touching > 0])] = 0
     return cv2.bitwise_or(strong, keep[labels])
+
+
+# Edge cue (improved mode's fallback): a gray, white or metallic object on a table of its own
+# brightness and hue is in the colour bands of the table, yet its outline is a sharper step than
+# anything in the table's own texture. The threshold is EDGE_FACTOR times the EDGE_PERCENTILE of
+# the gradient on the image border (the table), at least EDGE_MIN grey levels.
+EDGE_FACTOR = 2.0
+EDGE_PERCENTILE = 95.0
+EDGE_MIN = 6.0
+
+
+def edge_mask(rgb: np.ndarray, border_fraction: float, close_kernel: int,
+              open_kernel: int) -> np.ndarray:
+    """Regions enclosed by outlines sharper than the table's texture (uint8 0/255).
+
+    The gray level (3x3 box-smoothed), its 3x3 morphological gradient, a threshold set by the
+    border's own gradients, a closing of ``close_kernel`` to join the outline's gaps, holes
+    filled, and an opening of ``open_kernel`` that removes the lines which enclose nothing (wood
+    grain, veins, cables).
+
+    Args:
+        rgb: HxWx3 uint8 (the working-scale image).
+        border_fraction: width of the border band, as a fraction of the shorter side.
+        close_kernel, open_kernel: elliptical kernel diameters, pixels (0 skips).
+
+    Returns:
+        The mask; all zero when the table's texture is as sharp as any outline.
+    """
+    gray = cv2.blur(cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY), (3, 3))
+    grad = cv2.morphologyEx(gray, cv2.MORPH_GRADIENT, np.ones((3, 3), np.uint8))
+    h, w = grad.shape
+    b = max(2, int(round(border_fraction * min(h, w))))
+    border = np.concatenate([grad[1:b, 1:-1].ravel(), grad[h - b:-1, 1:-1].ravel(),
+                             grad[b:h - b, 1:b].ravel(), grad[b:h - b, w - b:-1].ravel()])
+    level = float(np.percentile(border, EDGE_PERCENTILE)) if border.size else 0.0
+    threshold = max(EDGE_MIN, EDGE_FACTOR * level)
+    _, edges = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
+    if close_kernel:
+        edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, _ellipse(close_kernel))
+    padded = cv2.copyMakeBorder(edges, 1, 1, 1, 1, cv2.BORDER_CONSTANT, value=0)
+    cv2.floodFill(padded, None, (0, 0), 128, flags=4)
+    filled = cv2.compare(padded[1:-1, 1:-1], 128, cv2.CMP_NE)
+    if open_kernel:
+        filled = cv2.morphologyEx(filled, cv2.MORPH_OPEN, _ellipse(open_kernel))
+    return filled

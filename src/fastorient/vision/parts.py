@@ -1,0 +1,131 @@
+"""Touching objects: the target region split when it is two objects of different colours.
+
+The colour mask joins objects that touch (a pen against a mug, two tools side by side) into one
+region, whose axis is neither object's. A region is split when its pixels fall into two clearly
+different chromaticities (brightness left out, so that shading and highlights never split an
+object) and the two parts do not line up: the parts of one two-coloured object (a screwdriver's
+handle and shaft, scissors' rings and blades, a knife's handle and blade) lie along one axis,
+two touching objects do not. A part enclosed by the other (a label, a logo) is never split off.
+The part nearest the image centre is then the target.
+"""
+from __future__ import annotations
+
+import math
+from typing import List, Optional, Tuple
+
+import cv2
+import numpy as np
+
+from fastorient.vision import steps
+
+#: Two chromaticities closer than this (rg chromaticity, times 255) are one colour.
+MIN_CHROMA_DISTANCE = 40.0
+#: Each part holds at least this share of the region's pixels.
+MIN_PART_SHARE = 0.15
+#: Parts line up when the other part's centroid lies within this many of a part's minor axis
+#: lengths of its long axis, and their axes are within MAX_AXIS_DEG of each other.
+LINE_UP_MINOR = 0.75
+MAX_AXIS_DEG = 25.0
+#: A part whose bounding box lies this much inside the other's is enclosed (a label).
+ENCLOSED_SHARE = 0.9
+#: At most this many pixels are sampled for the two colours.
+_SAMPLES = 400
+
+
+def _chromaticity(pixels: np.ndarray) -> np.ndarray:
+    """Nx3 RGB (float32) -> Nx2 (r, g) chromaticity times 255, brightness left out."""
+    total = pixels.sum(axis=1, keepdims=True) + 3.0
+    return 255.0 * pixels[:, :2] / total
+
+
+def _two_colours(pixels: np.ndarray) -> Optional[np.ndarray]:
+    """The two chromaticity centres (2x2) of ``pixels`` when they are two clear colours."""
+    chroma = _chromaticity(pixels).astype(np.float32)
+    start = np.median(chroma, axis=0)
+    far = chroma[int(np.argmax(((chroma - start) ** 2).sum(axis=1)))]
+    near = chroma[int(np.argmax(((chroma - far) ** 2).sum(axis=1)))]
+    labels = (((chroma - near) ** 2).sum(axis=1) > ((chroma - far) ** 2).sum(axis=1))
+    labels = labels.astype(np.int32).reshape(-1, 1)
+    criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 10, 0.5)
+    _, labels, centres = cv2.kmeans(chroma, 2, labels, criteria, 1, cv2.KMEANS_USE_INITIAL_LABELS)
+    shares = np.bincount(labels.ravel(), minlength=2) / len(labels)
+    if shares.min() < MIN_PART_SHARE:
+        return None
+    if float(np.linalg.norm(centres[0] - centres[1])) < MIN_CHROMA_DISTANCE:
+        return None
+    return centres
+
+
+def _largest_part(mask: np.ndarray, min_area: float) -> Optional[steps.Region]:
+    parts = steps.contour_regions(mask, min_area)
+    return max(parts, key=lambda r: r.area) if parts else None
+
+
+def _line_up(a: steps.Region, b: steps.Region) -> bool:
+    """Whether ``b`` lies along ``a``'s long axis (or ``a`` along ``b``'s)."""
+    def along(p: steps.Region, q: steps.Region) -> bool:
+        c, s = math.cos(p.orientation), -math.sin(p.orientation)   # image y points down
+        dx, dy = q.centroid[0] - p.centroid[0], q.centroid[1] - p.centroid[1]
+        return abs(-s * dx + c * dy) <= LINE_UP_MINOR * max(p.minor_axis, 1.0)
+    diff = abs(math.degrees(math.remainder(a.orientation - b.orientation, math.pi)))
+    return (along(a, b) or along(b, a)) and (diff <= MAX_AXIS_DEG or min(a.elongation, b.elongation) < 1.5)
+
+
+def _enclosed(inner: steps.Region, outer: steps.Region) -> bool:
+    x, y, w, h = inner.bbox
+    X, Y, W, H = outer.bbox
+    ix = max(0, min(x + w, X + W) - max(x, X))
+    iy = max(0, min(y + h, Y + H) - max(y, Y))
+    return ix * iy >= ENCLOSED_SHARE * w * h
+
+
+def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
+                   image_size: Tuple[int, int], open_kernel: int) -> steps.Region:
+    """``target``, or the part of it nearest the image centre when it is two touching objects.
+
+    Args:
+        work: HxWx3 uint8, the working-scale image the region was found in.
+        target: a region from :func:`fastorient.vision.steps.contour_regions`.
+        min_area: the smallest part that counts as an object, pixels.
+        image_size: ``(width, height)`` of ``work``.
+        open_kernel: the opening that cuts the two colours' mixed boundary pixels apart.
+
+    Returns:
+        A region (with contour, in ``work``'s coordinates).
+    """
+    if target.area < 2 * min_area:
+        return target
+    x, y, w, h = target.bbox
+    inside = np.zeros((h, w), np.uint8)
+    cv2.drawContours(inside, [target.contour - np.array([x, y], dtype=target.contour.dtype)], -1,
+                     255, thickness=cv2.FILLED)
+    roi = work[y:y + h, x:x + w]
+    ys, xs = np.nonzero(inside)
+    step = max(1, len(ys) // _SAMPLES)
+    centres = _two_colours(roi[ys[::step], xs[::step]].astype(np.float32))
+    if centres is None:
+        return target
+    # the two colours' boundary in chromaticity is a line: one affine transform decides
+    d = centres[1] - centres[0]
+    mid = (centres[0] + centres[1]) / 2.0
+    sums = roi.astype(np.float32).sum(axis=2) + 3.0
+    side = (255.0 * (roi[..., 0] * d[0] + roi[..., 1] * d[1]) / sums) - float(mid @ d)
+    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (open_kernel, open_kernel))
+    found: List[steps.Region] = []
+    for colour in (side <= 0, side > 0):
+        part_mask = cv2.bitwise_and(inside, colour.astype(np.uint8) * 255)
+        part_mask = cv2.morphologyEx(part_mask, cv2.MORPH_OPEN, kernel)
+        part = _largest_part(part_mask, min_area)
+        if part is None:
+            return target
+        found.append(part)
+    a, b = found
+    if _line_up(a, b) or _enclosed(a, b) or _enclosed(b, a):
+        return target
+    cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
+    best = min(found, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)
+    best.contour = best.contour + np.array([x, y], dtype=best.contour.dtype)
+    best.centroid = (best.centroid[0] + x, best.centroid[1] + y)
+    bx, by, bw, bh = best.bbox
+    best.bbox = (bx + x, by + y, bw, bh)
+    return best
