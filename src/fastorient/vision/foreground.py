@@ -24,6 +24,13 @@ def _band(coords: np.ndarray, low, high) -> np.ndarray:
     return cv2.inRange(coords, low, high)
 
 
+#: A darker ambiguous region that touches an object is that object's cast shadow unless it
+#: reaches farther from the object than this many times the square root of its own area: a
+#: shadow hugs its caster (a strip along a pen, a crescent beside a mug), a gray part of the
+#: object sticks out of it (scissors' blades from their rings, a screwdriver's shaft).
+SHADOW_REACH = 1.0
+
+
 def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
                     min_weak_area: int = 0) -> np.ndarray:
     """Pixels that fit none of the background models (improved mode's binarisation).
@@ -35,14 +42,15 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
     - background when its brightness is within the border's own texture band;
     - *ambiguous* when it is darker (down to ``shadow_ratio``) or brighter (up to
       ``highlight_ratio``) than that: a shadow or a highlight -- or a gray object on a gray
-      floor. An ambiguous region that touches a clear foreground region is that object's
-      shadow (cast shadows start at their caster) and stays background; one that stands alone
-      is an object. This keeps shadows out of the target yet finds a gray mug on concrete,
-      which a plain shadow band would erase.
+      floor. A brighter ambiguous region is an object (nothing casts light). A darker one that
+      touches a clear foreground region is that object's shadow (cast shadows start at their
+      caster) and stays background, unless it reaches far out of it (:data:`SHADOW_REACH`: a
+      gray part of the object); one that stands alone is an object. This keeps shadows out of
+      the target yet finds a gray mug on concrete and the steel blades of red-handled scissors.
 
     Each model is one affine ``cv2.transform`` into its frame (uint8, brightness halved to fit
-    0..255, chroma offset by 128) and two ``cv2.inRange``; the ambiguous regions are labelled only
-    when there are at least ``min_weak_area`` ambiguous pixels.
+    0..255, chroma offset by 128) and three ``cv2.inRange``; the ambiguous regions are labelled
+    only when there are at least ``min_weak_area`` ambiguous pixels.
 
     Args:
         rgb: HxWx3 uint8.
@@ -52,7 +60,7 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
     Returns:
         uint8 0/255 mask of the foreground.
     """
-    band_bg = texture_bg = None
+    band_bg = texture_bg = dark = None
     for m in models:
         affine = np.zeros((3, 4), np.float64)
         affine[0, :3] = m.frame[0] / 2.0
@@ -62,23 +70,39 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
         bg = _band(coords, m.low, m.high)
         tex = _band(coords, (m.texture_low, m.low[1], m.low[2]),
                     (m.texture_high, m.high[1], m.high[2]))
+        shade = _band(coords, m.low, (m.texture_low, m.high[1], m.high[2]))
         band_bg = bg if band_bg is None else cv2.bitwise_or(band_bg, bg)
         texture_bg = tex if texture_bg is None else cv2.bitwise_or(texture_bg, tex)
+        dark = shade if dark is None else cv2.bitwise_or(dark, shade)
     strong = cv2.bitwise_not(band_bg)
     weak = cv2.bitwise_and(band_bg, cv2.bitwise_not(texture_bg))
     if cv2.countNonZero(weak) < max(1, min_weak_area):
         return strong
     weak = cv2.morphologyEx(weak, cv2.MORPH_OPEN, _ellipse(3))
-    n, labels = cv2.connectedComponentsWithAlgorithm(weak, 8, cv2.CV_32S, cv2.CCL_GRANA)
+    dark = cv2.bitwise_and(weak, dark)
+    bright = cv2.bitwise_and(weak, cv2.bitwise_not(dark))
+    objects = cv2.bitwise_or(strong, bright)
+    n, labels, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
+        dark, 8, cv2.CV_32S, cv2.CCL_GRANA)
     if n <= 1:
-        return strong
+        return objects
     # casters are clear foreground regions, not specks (terrazzo chips, noise)
-    casters = cv2.morphologyEx(strong, cv2.MORPH_OPEN, _ellipse(5))
-    touching = cv2.bitwise_and(cv2.dilate(casters, _ellipse(3)), weak)
+    casters = cv2.morphologyEx(objects, cv2.MORPH_OPEN, _ellipse(5))
+    touching = np.unique(labels[cv2.bitwise_and(cv2.dilate(casters, _ellipse(3)), dark) > 0])
     keep = np.full(n, 255, np.uint8)
     keep[0] = 0
-    keep[np.unique(labels[touching > 0])] = 0
-    return cv2.bitwise_or(strong, keep[labels])
+    keep[touching] = 0
+    touching = touching[touching > 0]
+    if touching.size:
+        # how far each touching region reaches out of the objects (pixels)
+        reach = cv2.distanceTransform(cv2.bitwise_not(casters), cv2.DIST_L2, 3)
+        for label in touching:
+            x, y, w, h, area = (int(v) for v in stats[label])
+            inside = cv2.compare(labels[y:y + h, x:x + w], int(label), cv2.CMP_EQ)
+            far = cv2.minMaxLoc(reach[y:y + h, x:x + w], inside)[1]
+            if far > SHADOW_REACH * np.sqrt(area):
+                keep[label] = 255
+    return cv2.bitwise_or(objects, keep[labels])
 
 
 # Edge cue (improved mode's fallback): a gray, white or metallic object on a table of its own
