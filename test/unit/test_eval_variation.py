@@ -57,6 +57,43 @@ def test_light_and_sensor_are_deterministic_per_frame_and_darken_the_shadow():
     assert one.dtype == np.uint8 and one.shape == rgb.shape
 
 
+def _light_and_sensor_per_frame(rgb, v, shadow, k):
+    """The formula computed afresh for each frame (what apply_light_and_sensor caches)."""
+    import cv2
+    from fastorient.sim.variation import _LUT_STEPS, _NOISE_BANK_SIZE, _noise_bank
+    h, w = rgb.shape[:2]
+    xs = np.linspace(-1.0, 1.0, w, dtype=np.float32)[None, :]
+    ys = np.linspace(-1.0, 1.0, h, dtype=np.float32)[:, None]
+    field = (1.0 + v.gradient[0] * xs + v.gradient[1] * ys) * np.float32(v.gain)
+    if shadow is not None and shadow.any():
+        rows, cols = np.nonzero(shadow)
+        r0, r1 = max(rows.min() - 6, 0), min(rows.max() + 7, h)
+        c0, c1 = max(cols.min() - 6, 0), min(cols.max() + 7, w)
+        soft = cv2.GaussianBlur(shadow[r0:r1, c0:c1].astype(np.float32), (0, 0), 1.5)
+        field[r0:r1, c0:c1] *= 1.0 - np.float32(v.shadow_strength) * soft
+    gains = field[..., None] * (np.asarray(v.white_balance, np.float32) * np.float32((_LUT_STEPS - 1) / 255.0))
+    idx = np.clip(rgb * gains, 0, _LUT_STEPS - 1).astype(np.int16)
+    lut = (np.linspace(0.0, 1.0, _LUT_STEPS, dtype=np.float32) ** np.float32(v.gamma)) * np.float32(255.0)
+    img = lut[idx]
+    start = int(np.random.default_rng([v.noise_seed, int(k)]).integers(_NOISE_BANK_SIZE - img.size))
+    img += np.float32(v.noise_sigma) * _noise_bank()[start:start + img.size].reshape(img.shape)
+    return np.clip(img + 0.5, 0, 255).astype(np.uint8)
+
+
+def test_light_and_sensor_with_cached_gains_is_the_per_frame_formula_to_the_bit():
+    rng = np.random.default_rng(0)
+    rgb = rng.integers(0, 256, (96, 128, 3), dtype=np.uint8)
+    for seed in range(6):
+        v = draw_variation(seed)
+        shadow = np.zeros((96, 128), bool)
+        if seed % 3:
+            shadow[10 + seed:60, 0:40 + 10 * seed] = True
+        for k in (0, 7, 14):
+            for sh in (shadow, None):
+                assert np.array_equal(apply_light_and_sensor(rgb, v, sh, k),
+                                      _light_and_sensor_per_frame(rgb, v, sh, k))
+
+
 def test_min_jerk_goes_from_0_to_1_smoothly():
     assert min_jerk(0) == 0 and min_jerk(1) == 1 and min_jerk(0.5) == pytest.approx(0.5)
     xs = [min_jerk(t) for t in np.linspace(0, 1, 50)]

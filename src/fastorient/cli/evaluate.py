@@ -72,7 +72,9 @@ def build_tasks(args) -> list:
         objects = _names("object", args.objects, OBJECT_NAMES) if args.objects else OBJECT_NAMES
         tasks += main_chunks(setups, objects, range(args.reps))
     if args.only in ("all", "grasp"):
-        tasks += grasp_chunks(range(args.grasp_reps), PAPER_SIM_OBJECTS, GRASP_BACKGROUNDS,
+        backgrounds = (_names("background", args.backgrounds, GRASP_BACKGROUNDS) if args.backgrounds
+                       else GRASP_BACKGROUNDS)
+        tasks += grasp_chunks(range(args.grasp_reps), PAPER_SIM_OBJECTS, backgrounds,
                               GRASP_APPROACHES, full_modes=full_modes)
     return tasks
 
@@ -115,6 +117,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--only", choices=("all", "main", "grasp"), default="all", help="which part to run")
     ap.add_argument("--setups", default="", help="comma-separated subset of the setups")
     ap.add_argument("--objects", default="", help="comma-separated subset of the 26 objects")
+    ap.add_argument("--backgrounds", default="",
+                    help="comma-separated subset of the grasp test's 5 backgrounds")
     ap.add_argument("--reps", type=int, default=10, help="reaches per object and setup (default 10)")
     ap.add_argument("--grasp-reps", type=int, default=10, help="repetitions per grasp cell (default 10)")
     ap.add_argument("--full-modes", default="improved",

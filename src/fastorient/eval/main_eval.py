@@ -110,17 +110,25 @@ def run_repetition(world, chunk: MainChunk, rep: int, detectors: dict,
     truth = axial_median(true_angles) if true_angles else float("nan")
     elong = [e for _, e in axes if math.isfinite(e)]
     round_in_view = bool(elong) and float(np.median(elong)) < ROUND_ELONGATION
-    records, estimates, all_scores = [], {}, {}
+    records, estimates, all_scores = [], {}, {m: [] for m in MODES}
     for mode in MODES:
-        est = detectors[mode].combine(detectors[mode].detect(img) for img in images)
-        estimates[mode] = est
-        scores = []
-        for frame, true, shadow, det in zip(rendered, trues, shadows, est.detections):
-            mask = det.mask if det.found else None
-            missing = missing_pixels(true, mask)
-            gray = world.gray_parts(frame, missing) if missing.any() else missing
-            scores.append(score_frame(true, mask, shadow, gray))
-        all_scores[mode] = scores
+        estimates[mode] = detectors[mode].combine(detectors[mode].detect(img) for img in images)
+    for k, (frame, true, shadow) in enumerate(zip(rendered, trues, shadows)):
+        # Which object pixels each mode missed; the grayscale-part test (a nearest-part search
+        # per pixel) runs once per frame on the pixels either mode missed, and each mode takes
+        # its own (the test is per pixel, so this gives what one call per mode gave).
+        masks, missing = {}, {}
+        for mode in MODES:
+            det = estimates[mode].detections[k]
+            masks[mode] = det.mask if det.found else None
+            missing[mode] = missing_pixels(true, masks[mode])
+        either = missing[MODES[0]] | missing[MODES[1]]
+        gray_either = world.gray_parts(frame, either) if either.any() else either
+        for mode in MODES:
+            gray = gray_either & missing[mode]
+            all_scores[mode].append(score_frame(true, masks[mode], shadow, gray))
+    for mode in MODES:
+        est, scores = estimates[mode], all_scores[mode]
         cats = [s.category for s in scores]
         n_wrong = cats.count("incorrect")
         wrong = est.found and n_wrong * 2 > est.n_found

@@ -166,6 +166,35 @@ def _noise_bank() -> np.ndarray:
     return np.random.default_rng(20240611).standard_normal(_NOISE_BANK_SIZE, dtype=np.float32)
 
 
+@lru_cache(maxsize=4)
+def _light_field(h: int, w: int, gx: float, gy: float, gain: float) -> np.ndarray:
+    """HxW float32: the window gradient times the light's gain (the same for a reach's frames)."""
+    xs = np.linspace(-1.0, 1.0, w, dtype=np.float32)[None, :]
+    ys = np.linspace(-1.0, 1.0, h, dtype=np.float32)[:, None]
+    field = (1.0 + gx * xs + gy * ys) * np.float32(gain)
+    field.flags.writeable = False
+    return field
+
+
+def _channel_gains(white_balance) -> np.ndarray:
+    return np.asarray(white_balance, np.float32) * np.float32((_LUT_STEPS - 1) / 255.0)
+
+
+@lru_cache(maxsize=4)
+def _light_gains(h: int, w: int, gx: float, gy: float, gain: float, white_balance) -> np.ndarray:
+    """HxWx3 float32: :func:`_light_field` times the white balance, in LUT steps per grey level."""
+    gains = _light_field(h, w, gx, gy, gain)[..., None] * _channel_gains(white_balance)
+    gains.flags.writeable = False
+    return gains
+
+
+@lru_cache(maxsize=4)
+def _response_lut(gamma: float) -> np.ndarray:
+    lut = (np.linspace(0.0, 1.0, _LUT_STEPS, dtype=np.float32) ** np.float32(gamma)) * np.float32(255.0)
+    lut.flags.writeable = False
+    return lut
+
+
 def apply_light_and_sensor(rgb: np.ndarray, variation: Variation, shadow: np.ndarray | None = None,
                            frame_index: int = 0) -> np.ndarray:
     """The camera's image of a rendered frame under ``variation`` (HxWx3 uint8 -> uint8).
@@ -175,26 +204,36 @@ def apply_light_and_sensor(rgb: np.ndarray, variation: Variation, shadow: np.nda
         variation: the repetition's light and sensor.
         shadow: HxW bool, the object's cast shadow on the table (darkened with a soft edge).
         frame_index: which frame of the reach (its own noise).
+
+    The light field, the per-channel gains and the response curve depend only on the
+    repetition, so they are computed once for its 15 frames (cached); the cast shadow changes
+    the gains only around the shadow. The arithmetic is the same float32 operations in the same
+    order as computing everything per frame, so the image is the same to the bit.
     """
     h, w = rgb.shape[:2]
     gx, gy = variation.gradient
-    xs = np.linspace(-1.0, 1.0, w, dtype=np.float32)[None, :]
-    ys = np.linspace(-1.0, 1.0, h, dtype=np.float32)[:, None]
-    field = (1.0 + gx * xs + gy * ys) * np.float32(variation.gain)
+    key = (h, w, float(gx), float(gy), float(variation.gain))
+    gains = _light_gains(*key, tuple(float(v) for v in variation.white_balance))
+    x = np.multiply(rgb, gains, dtype=np.float32)
     if shadow is not None and shadow.any():
         rows, cols = np.nonzero(shadow)
         r0, r1 = max(rows.min() - 6, 0), min(rows.max() + 7, h)
         c0, c1 = max(cols.min() - 6, 0), min(cols.max() + 7, w)
         soft = cv2.GaussianBlur(shadow[r0:r1, c0:c1].astype(np.float32), (0, 0), 1.5)
-        field[r0:r1, c0:c1] *= 1.0 - np.float32(variation.shadow_strength) * soft
-    gains = field[..., None] * (np.asarray(variation.white_balance, np.float32) * np.float32((_LUT_STEPS - 1) / 255.0))
-    idx = np.clip(rgb * gains, 0, _LUT_STEPS - 1).astype(np.int16)
-    lut = (np.linspace(0.0, 1.0, _LUT_STEPS, dtype=np.float32) ** np.float32(variation.gamma)) * np.float32(255.0)
-    img = lut[idx]
+        field = _light_field(*key)[r0:r1, c0:c1] * (1.0 - np.float32(variation.shadow_strength) * soft)
+        np.multiply(rgb[r0:r1, c0:c1], field[..., None] * _channel_gains(variation.white_balance),
+                    out=x[r0:r1, c0:c1], dtype=np.float32)
+    np.maximum(x, 0, out=x)                       # np.clip(x, 0, _LUT_STEPS - 1), faster
+    np.minimum(x, _LUT_STEPS - 1, out=x)
+    img = np.take(_response_lut(float(variation.gamma)), x.astype(np.int16))
     n = img.size
     start = int(np.random.default_rng([variation.noise_seed, int(frame_index)]).integers(_NOISE_BANK_SIZE - n))
-    img += np.float32(variation.noise_sigma) * _noise_bank()[start:start + n].reshape(img.shape)
-    return np.clip(img + 0.5, 0, 255).astype(np.uint8)
+    noise = np.multiply(_noise_bank()[start:start + n].reshape(img.shape), np.float32(variation.noise_sigma))
+    img += noise
+    img += np.float32(0.5)
+    np.maximum(img, 0, out=img)
+    np.minimum(img, 255, out=img)
+    return img.astype(np.uint8)
 
 
 __all__ = ["Shake", "Variation", "draw_variation", "apply_light_and_sensor", "min_jerk",
