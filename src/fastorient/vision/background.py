@@ -71,34 +71,38 @@ def _kmeans(samples: np.ndarray, k: int, iterations: int = 10) -> Tuple[np.ndarr
 
 def _frame(colour: np.ndarray) -> np.ndarray:
     """Orthonormal basis with its first row along ``colour`` (grey if the colour is ~black)."""
-    n = math.sqrt(float(colour @ colour))
-    e0 = colour / n if n > 1e-3 else np.full(3, 1 / math.sqrt(3))
-    helper = np.array([1.0, -1.0, 0.0]) if abs(e0[2]) > 0.9 else np.array([0.0, 0.0, 1.0])
-    e1 = helper - e0 * float(helper @ e0)
-    e1 /= math.sqrt(float(e1 @ e1))
-    e2 = np.array([e0[1] * e1[2] - e0[2] * e1[1], e0[2] * e1[0] - e0[0] * e1[2],
-                   e0[0] * e1[1] - e0[1] * e1[0]])
-    return np.stack([e0, e1, e2])
+    r, g, b = (float(v) for v in colour)
+    n = math.sqrt(r * r + g * g + b * b)
+    e0 = (r / n, g / n, b / n) if n > 1e-3 else (1 / math.sqrt(3),) * 3
+    helper = (1.0, -1.0, 0.0) if abs(e0[2]) > 0.9 else (0.0, 0.0, 1.0)
+    dot = sum(h * e for h, e in zip(helper, e0))
+    e1 = [h - e * dot for h, e in zip(helper, e0)]
+    n1 = math.sqrt(sum(v * v for v in e1))
+    e1 = [v / n1 for v in e1]
+    e2 = (e0[1] * e1[2] - e0[2] * e1[1], e0[2] * e1[0] - e0[0] * e1[2],
+          e0[0] * e1[1] - e0[1] * e1[0])
+    return np.array([e0, e1, e2])
 
 
 def _fit_model(members: np.ndarray, share: float, params: Params) -> BackgroundModel:
     """One background colour and its band from the border pixels ``members`` (Nx3)."""
-    colour = members.mean(axis=0).astype(np.float64)
+    colour = members.mean(axis=0, dtype=np.float64)
     frame = _frame(colour)
     coords = members @ frame.T.astype(np.float32)
-    coords[:, 1:] = np.abs(coords[:, 1:])
+    np.abs(coords[:, 1:], out=coords[:, 1:])
     n = len(coords)
     k_lo = int((100 - params.border_percentile) / 100 * (n - 1))
     k_hi = int(params.border_percentile / 100 * (n - 1))
     part = np.partition(coords, [k_lo, k_hi], axis=0)
-    low_a, high_a, high_c = float(part[k_lo, 0]), float(part[k_hi, 0]), part[k_hi, 1:]
+    low_a, high_a = float(part[k_lo, 0]), float(part[k_hi, 0])
+    high_c = (float(part[k_hi, 1]), float(part[k_hi, 2]))
     bright = float(frame[0] @ colour)
     margin, tol = params.border_margin, params.chroma_tolerance
     lo_a = min(params.shadow_ratio * bright, bright - margin * (bright - low_a), bright - tol)
     hi_a = max(params.highlight_ratio * bright, bright + margin * (high_a - bright), bright + tol)
     # a cluster spread wide in chromaticity is a mixture (clutter, edges), not one colour:
     # its band is capped so it cannot swallow coloured objects
-    half = np.clip(margin * high_c.astype(np.float64), tol, 3 * tol)
+    half = [min(3 * tol, max(tol, margin * c)) for c in high_c]
     tex_lo = min(bright - margin * (bright - low_a), bright - tol)
     tex_hi = max(bright + margin * (high_a - bright), bright + tol)
     return BackgroundModel(colour=colour, frame=frame, low=np.array([lo_a, -half[0], -half[1]]),
@@ -129,12 +133,11 @@ def background_models(rgb: np.ndarray, params: Params) -> List[BackgroundModel]:
     """
     samples = border_samples(rgb, params.border_fraction)
     single = _fit_model(samples, 1.0, params)
-    bright = float(single.frame[0] @ single.colour)
     # one colour is enough when the border's chromaticity is uniform and its brightness stays
     # within the shadow band and a little above (wood grain); a dark mat next to a light desk
     # stretches the band down and needs its own colour
     bright = float(single.frame[0] @ single.colour)
-    tight = (float(np.max(single.high[1:])) <= 2 * params.chroma_tolerance
+    tight = (max(float(single.high[1]), float(single.high[2])) <= 2 * params.chroma_tolerance
              and single.low[0] >= min(params.shadow_ratio * bright,
                                       bright - params.chroma_tolerance) - 1e-6
              and single.high[0] <= max(1.35 * bright, bright + 2 * params.chroma_tolerance))

@@ -4,6 +4,7 @@ Split out of :mod:`fastorient.vision.steps`, which re-exports :func:`foreground_
 """
 from __future__ import annotations
 
+import math
 from typing import Sequence
 
 import cv2
@@ -16,12 +17,38 @@ def _ellipse(diameter: int) -> np.ndarray:
     return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (diameter, diameter))
 
 
-def _band(coords: np.ndarray, low, high) -> np.ndarray:
-    low = (low[0] / 2.0, 128.0 + low[1], 128.0 + low[2])
-    high = (high[0] / 2.0, 128.0 + high[1], 128.0 + high[2])
-    low = tuple(float(np.clip(np.floor(v), 0, 255)) for v in low)
-    high = tuple(float(np.clip(np.ceil(v), 0, 255)) for v in high)
-    return cv2.inRange(coords, low, high)
+# bits of a model's brightness classes (see _classes)
+_BAND, _TEXTURE, _SHADE = 1, 2, 4
+
+
+def _quantised(v: float, up: bool) -> int:
+    return int(min(255, max(0, math.ceil(v) if up else math.floor(v))))
+
+
+def _classes(rgb: np.ndarray, m: BackgroundModel) -> np.ndarray:
+    """One model's classes of every pixel (uint8 bits): _BAND inside the model's band (shadows
+    and highlights included), _TEXTURE inside its texture band, _SHADE inside the band and
+    darker than the texture; 0 for a pixel off the model's chromaticity.
+
+    One affine ``cv2.transform`` into the model's frame (brightness halved to fit 0..255, chroma
+    offset by 128), one ``cv2.inRange`` on the chroma and a look-up table on the brightness.
+    """
+    affine = np.zeros((3, 4), np.float64)
+    affine[0, :3] = m.frame[0] / 2.0
+    affine[1:, :3] = m.frame[1:]
+    affine[1:, 3] = 128.0
+    coords = cv2.transform(rgb, affine)
+    chroma = cv2.inRange(coords, (0.0, float(_quantised(128.0 + m.low[1], False)),
+                                  float(_quantised(128.0 + m.low[2], False))),
+                         (255.0, float(_quantised(128.0 + m.high[1], True)),
+                          float(_quantised(128.0 + m.high[2], True))))
+    v = np.arange(256)
+    low, high = _quantised(m.low[0] / 2.0, False), _quantised(m.high[0] / 2.0, True)
+    t_low, t_high = _quantised(m.texture_low / 2.0, False), _quantised(m.texture_high / 2.0, True)
+    shade_high = _quantised(m.texture_low / 2.0, True)
+    lut = (np.where((v >= low) & (v <= high), _BAND, 0) | np.where((v >= t_low) & (v <= t_high), _TEXTURE, 0)
+           | np.where((v >= low) & (v <= shade_high), _SHADE, 0)).astype(np.uint8)
+    return cv2.bitwise_and(cv2.LUT(cv2.extractChannel(coords, 0), lut), chroma)
 
 
 #: A darker ambiguous region that touches an object is that object's cast shadow unless it
@@ -49,7 +76,7 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
       the target yet finds a gray mug on concrete and the steel blades of red-handled scissors.
 
     Each model is one affine ``cv2.transform`` into its frame (uint8, brightness halved to fit
-    0..255, chroma offset by 128) and three ``cv2.inRange``; the ambiguous regions are labelled
+    0..255, chroma offset by 128) (:func:`_classes`); the ambiguous regions are labelled
     only when there are at least ``min_weak_area`` ambiguous pixels.
 
     Args:
@@ -60,20 +87,13 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
     Returns:
         uint8 0/255 mask of the foreground.
     """
-    band_bg = texture_bg = dark = None
+    classes = None
     for m in models:
-        affine = np.zeros((3, 4), np.float64)
-        affine[0, :3] = m.frame[0] / 2.0
-        affine[1:, :3] = m.frame[1:]
-        affine[1:, 3] = 128.0
-        coords = cv2.transform(rgb, affine)
-        bg = _band(coords, m.low, m.high)
-        tex = _band(coords, (m.texture_low, m.low[1], m.low[2]),
-                    (m.texture_high, m.high[1], m.high[2]))
-        shade = _band(coords, m.low, (m.texture_low, m.high[1], m.high[2]))
-        band_bg = bg if band_bg is None else cv2.bitwise_or(band_bg, bg)
-        texture_bg = tex if texture_bg is None else cv2.bitwise_or(texture_bg, tex)
-        dark = shade if dark is None else cv2.bitwise_or(dark, shade)
+        c = _classes(rgb, m)
+        classes = c if classes is None else cv2.bitwise_or(classes, c)
+    band_bg = cv2.compare(cv2.bitwise_and(classes, _BAND), 0, cv2.CMP_GT)
+    texture_bg = cv2.compare(cv2.bitwise_and(classes, _TEXTURE), 0, cv2.CMP_GT)
+    dark = cv2.compare(cv2.bitwise_and(classes, _SHADE), 0, cv2.CMP_GT)
     strong = cv2.bitwise_not(band_bg)
     weak = cv2.bitwise_and(band_bg, cv2.bitwise_not(texture_bg))
     if cv2.countNonZero(weak) < max(1, min_weak_area):
@@ -98,7 +118,8 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
         reach = cv2.distanceTransform(cv2.bitwise_not(casters), cv2.DIST_L2, 3)
         for label in touching:
             x, y, w, h, area = (int(v) for v in stats[label])
-            inside = cv2.compare(labels[y:y + h, x:x + w], int(label), cv2.CMP_EQ)
+            # (numpy: OpenCV takes a ROI of four or fewer pixels for a scalar)
+            inside = (labels[y:y + h, x:x + w] == label).view(np.uint8)
             far = cv2.minMaxLoc(reach[y:y + h, x:x + w], inside)[1]
             if far > SHADOW_REACH * np.sqrt(area):
                 keep[label] = 255

@@ -29,7 +29,7 @@ MAX_AXIS_DEG = 25.0
 #: A part whose bounding box lies this much inside the other's is enclosed (a label).
 ENCLOSED_SHARE = 0.9
 #: At most this many pixels are sampled for the two colours.
-_SAMPLES = 400
+_SAMPLES = 150
 
 
 def _chromaticity(pixels: np.ndarray) -> np.ndarray:
@@ -100,20 +100,30 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
     cv2.drawContours(inside, [target.contour - np.array([x, y], dtype=target.contour.dtype)], -1,
                      255, thickness=cv2.FILLED)
     roi = work[y:y + h, x:x + w]
-    ys, xs = np.nonzero(inside)
-    step = max(1, len(ys) // _SAMPLES)
-    centres = _two_colours(roi[ys[::step], xs[::step]].astype(np.float32))
+    # samples on a grid of about _SAMPLES points over the region
+    step = max(1, int(math.sqrt(target.area / _SAMPLES)))
+    pixels = roi[::step, ::step][inside[::step, ::step] > 0].astype(np.float32)
+    if len(pixels) < 8:
+        return target
+    # one colour (the usual case): fewer than MIN_PART_SHARE of the pixels lie farther than
+    # half the distance two colours would have from the median chromaticity
+    chroma = _chromaticity(pixels)
+    far = ((chroma - np.median(chroma, axis=0)) ** 2).sum(axis=1) > (MIN_CHROMA_DISTANCE / 2) ** 2
+    if np.count_nonzero(far) < MIN_PART_SHARE * len(chroma):
+        return target
+    centres = _two_colours(pixels)
     if centres is None:
         return target
-    # the two colours' boundary in chromaticity is a line: one affine transform decides
-    d = centres[1] - centres[0]
-    mid = (centres[0] + centres[1]) / 2.0
-    sums = roi.astype(np.float32).sum(axis=2) + 3.0
-    side = (255.0 * (roi[..., 0] * d[0] + roi[..., 1] * d[1]) / sums) - float(mid @ d)
+    # the two colours' boundary in chromaticity is a line, which is a plane through black in
+    # RGB: 255 (r d0 + g d1) / (r + g + b + 3) = mid . d, so one affine transform decides
+    d = (centres[1] - centres[0]).astype(np.float64)
+    m = float(((centres[0] + centres[1]) / 2.0) @ d) / 255.0
+    plane = np.array([[d[0] - m, d[1] - m, -m, 128.0 - 3.0 * m]])
+    second = cv2.compare(cv2.transform(roi, plane), 128, cv2.CMP_GT)
     kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (open_kernel, open_kernel))
     found: List[steps.Region] = []
-    for colour in (side <= 0, side > 0):
-        part_mask = cv2.bitwise_and(inside, colour.astype(np.uint8) * 255)
+    for colour in (cv2.bitwise_not(second), second):
+        part_mask = cv2.bitwise_and(inside, colour)
         part_mask = cv2.morphologyEx(part_mask, cv2.MORPH_OPEN, kernel)
         part = _largest_part(part_mask, min_area)
         if part is None:
