@@ -129,6 +129,7 @@ fuzz: setup
 holdout: setup
 	$(IN_ROS) python bench/holdout_check.py
 	$(IN_ROS) python bench/compare_modes.py
+	$(IN_ROS) python bench/holdout.py --pool holdout --mode both --n-per-class 60 --workers 2 --out $(OUT)/holdout --cache $(OUT)/holdout/cache
 
 pictures: setup
 	$(IN_ROS) python -m fastorient.cli.pictures --out docs/images

@@ -30,6 +30,8 @@ class BackgroundModel:
     share: float            # fraction of the border in this cluster
     texture_low: float = 0.0   # brightness band of the border's own texture, without the
     texture_high: float = 0.0  # shadow/highlight allowance
+    spread: float = 0.0        # brightness range of the cluster's own border pixels (the
+                               # border_percentile's two ends): shading, texture
 
 
 def border_samples(rgb: np.ndarray, fraction: float, max_samples: int = 600) -> np.ndarray:
@@ -107,7 +109,7 @@ def _fit_model(members: np.ndarray, share: float, params: Params) -> BackgroundM
     tex_hi = max(bright + margin * (high_a - bright), bright + tol)
     return BackgroundModel(colour=colour, frame=frame, low=np.array([lo_a, -half[0], -half[1]]),
                            high=np.array([hi_a, half[0], half[1]]), share=share,
-                           texture_low=tex_lo, texture_high=tex_hi)
+                           texture_low=tex_lo, texture_high=tex_hi, spread=high_a - low_a)
 
 
 def background_models(rgb: np.ndarray, params: Params) -> List[BackgroundModel]:
@@ -152,41 +154,3 @@ def background_models(rgb: np.ndarray, params: Params) -> List[BackgroundModel]:
             break
         models.append(_fit_model(samples[labels == j], share, params))
     return models
-
-
-def without_centre(rgb: np.ndarray, models: List[BackgroundModel]) -> Optional[List[BackgroundModel]]:
-    """The models less the border colours that are the colour at the image centre, or None
-    when there is none to leave out.
-
-    A border colour that is the colour at the image centre, and not the main border colour's,
-    may be the target reaching the border (a large object near the end of an approach, or one
-    lying across the view) -- or the table's second colour (tiles, planks) under an empty centre.
-    The detector tries these models only when all of them found no target.
-    """
-    if len(models) < 2:
-        return None
-    centre = centre_colour(rgb)
-    if contains(models[0], centre):
-        return None
-    kept = [models[0]] + [m for m in models[1:] if not contains(m, centre)]
-    return kept if len(kept) < len(models) else None
-
-
-#: The centre patch whose median colour :func:`centre_colour` returns: this fraction of the
-#: shorter side wide.
-CENTRE_FRACTION = 0.08
-
-
-def centre_colour(rgb: np.ndarray) -> np.ndarray:
-    """The median RGB (float, (3,)) of a square patch at the image centre."""
-    h, w = rgb.shape[:2]
-    r = max(1, int(round(CENTRE_FRACTION * min(h, w) / 2)))
-    patch = rgb[max(0, h // 2 - r):h // 2 + r, max(0, w // 2 - r):w // 2 + r].reshape(-1, 3)
-    return np.median(patch, axis=0)
-
-
-def contains(model: BackgroundModel, colour: np.ndarray) -> bool:
-    """Whether the RGB ``colour`` is inside ``model``'s band (would be background)."""
-    c = model.frame @ np.asarray(colour, np.float64)
-    return bool(model.low[0] <= c[0] <= model.high[0] and abs(c[1]) <= model.high[1]
-                and abs(c[2]) <= model.high[2])

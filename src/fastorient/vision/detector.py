@@ -34,8 +34,7 @@ import numpy as np
 
 from fastorient.vision import steps
 from fastorient.vision.evidence import check_frame_size, stands_out
-from fastorient.vision.background import background_models, without_centre
-from fastorient.vision.foreground import edge_mask, foreground_mask
+from fastorient.vision.foreground import drop_target_colours, edge_mask
 from fastorient.vision.parts import split_touching
 from fastorient.vision.axial import axial_median, axial_spread, plain_median, plain_spread
 from fastorient.vision.params import Params
@@ -151,11 +150,12 @@ class FastOrient:
         Returns:
             ``(mask, scale)``: uint8 0/255 mask and the scale it was computed at.
         """
-        mask, _, scale = self._segment(validate_rgb(rgb))
+        mask, _, scale, _ = self._segment(validate_rgb(rgb))
         return mask, scale
 
-    def _segment(self, rgb: np.ndarray) -> Tuple[np.ndarray, np.ndarray, float]:
-        """``(mask, working image, scale)`` of a validated frame."""
+    def _segment(self, rgb: np.ndarray) -> Tuple[np.ndarray, np.ndarray, float, bool]:
+        """``(mask, working image, scale, large)`` of a validated frame; ``large``: the target
+        reaches the border and may be larger than ``max_area_fraction`` (improved mode)."""
         p = self.params
         work, scale = self._working_image(rgb)
         n_pixels = work.shape[0] * work.shape[1]
@@ -169,12 +169,16 @@ class FastOrient:
             mask = steps.open_close(mask, p.kernel(p.open_kernel, scale),
                                     p.kernel(p.close_kernel, scale))
         else:
-            mask = steps.foreground_mask(work, steps.background_models(work, p),
-                                         p.pixels(p.min_area_fraction, n_pixels))
-            mask = steps.open_close(mask, p.kernel(p.open_kernel, scale),
-                                    p.kernel(p.close_kernel, scale))
+            models, large = drop_target_colours(work, steps.background_models(work, p))
+            mask = self._colour_mask(work, models, scale)
             # holes are filled by taking outer contours (steps.contour_regions)
-        return mask, work, scale
+            return mask, work, scale, large
+        return mask, work, scale, False
+
+    def _colour_mask(self, work: np.ndarray, models, scale: float) -> np.ndarray:
+        p = self.params
+        mask = steps.foreground_mask(work, models, p.pixels(p.min_area_fraction, work.size // 3))
+        return steps.open_close(mask, p.kernel(p.open_kernel, scale), p.kernel(p.close_kernel, scale))
 
     def detect(self, rgb: np.ndarray, search_mask: Optional[np.ndarray] = None) -> Detection:
         """Find the target nearest the image centre and its orientation in one frame.
@@ -198,7 +202,7 @@ class FastOrient:
         p = self.params
         height, width = rgb.shape[:2]
         search = _search_mask(search_mask, (height, width))
-        mask, work, scale = self._segment(rgb)
+        mask, work, scale, large = self._segment(rgb)
         n_pixels = mask.shape[0] * mask.shape[1]
         min_area = p.pixels(p.min_area_fraction, n_pixels)
         size = (mask.shape[1], mask.shape[0])
@@ -215,7 +219,7 @@ class FastOrient:
             else:
                 target = None
         else:
-            target, candidates = self._improved_target(work, mask, scale, search)
+            target, candidates = self._improved_target(work, mask, scale, search, large)
             if target is not None:
                 full_mask, bbox = self._contour_mask(target.contour, scale, (height, width))
         if target is None:
@@ -241,29 +245,22 @@ class FastOrient:
         )
 
     def _improved_target(self, work: np.ndarray, mask: np.ndarray, scale: float,
-                         search: Optional[np.ndarray]):
+                         search: Optional[np.ndarray], large: bool):
         """``(target, candidates)`` of improved mode: the region nearest the centre that stands
-        out, from the first cue that has one: the colour mask (``mask``); the colour mask
-        without the border colours that are the centre's (a target reaching the border); the
-        edge cue (gray on gray)."""
+        out, from the colour mask (``mask``), else from the edge cue (gray on gray). A region
+        larger than ``max_area_fraction`` of the frame is background, unless ``large`` (the
+        target reaches the border: :func:`~fastorient.vision.foreground.drop_target_colours`)."""
         p = self.params
         n_pixels = mask.shape[0] * mask.shape[1]
         min_area = p.pixels(p.min_area_fraction, n_pixels)
-        max_area = p.pixels(p.max_area_fraction, n_pixels)
         size = (mask.shape[1], mask.shape[0])
         close = p.kernel(p.close_kernel, scale)
         candidates = []
-        for cue in ("colour", "centre", "edges"):
-            if cue == "centre":
-                models = without_centre(work, background_models(work, p))
-                if models is None:
-                    continue
-                mask = steps.open_close(foreground_mask(work, models, min_area),
-                                        p.kernel(p.open_kernel, scale), close)
-            elif cue == "edges":
-                # the opening is wider than an outline, so outlines that enclose nothing go
-                mask = edge_mask(work, p.border_fraction, close, close + 2)
-            found = steps.contour_regions(mask, min_area, max_area)
+        # the opening of the edge cue is wider than an outline: outlines that enclose nothing go
+        cues = ((lambda: mask, LARGE_AREA_FRACTION if large else p.max_area_fraction),
+                (lambda: edge_mask(work, p.border_fraction, close, close + 2), p.max_area_fraction))
+        for cue, max_fraction in cues:
+            found = steps.contour_regions(cue(), min_area, p.pixels(max_fraction, n_pixels))
             if search is not None:
                 found = [r for r in found if _contour_in(r, search)]
             target = _nearest_standing_out(work, found, size)
@@ -421,6 +418,10 @@ def _label_in(labels: np.ndarray, region: steps.Region, search: np.ndarray) -> b
     x, y, w, h = region.bbox
     return cv2.countNonZero(cv2.bitwise_and(_label_roi(labels, region), search[y:y + h, x:x + w])) > 0
 
+
+#: A target that reaches the border (its colour left out of the background) may cover up to
+#: this fraction of the frame; one that covers all of it cannot be told from the table.
+LARGE_AREA_FRACTION = 0.97
 
 #: Improved mode tries this many regions, nearest the centre first, for one that stands out.
 MAX_TRIES = 3

@@ -5,7 +5,7 @@ Split out of :mod:`fastorient.vision.steps`, which re-exports :func:`foreground_
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import List, Sequence, Tuple
 
 import cv2
 import numpy as np
@@ -49,6 +49,61 @@ def _classes(rgb: np.ndarray, m: BackgroundModel) -> np.ndarray:
     lut = (np.where((v >= low) & (v <= high), _BAND, 0) | np.where((v >= t_low) & (v <= t_high), _TEXTURE, 0)
            | np.where((v >= low) & (v <= shade_high), _SHADE, 0)).astype(np.uint8)
     return cv2.bitwise_and(cv2.LUT(cv2.extractChannel(coords, 0), lut), chroma)
+
+
+#: The centre patch that :func:`drop_target_colours` looks at: this fraction of the shorter side
+#: wide; a border colour is the target's when this share of the patch is in its band.
+CENTRE_FRACTION = 0.08
+CENTRE_SHARE = 0.6
+#: A border colour whose brightness spreads over less than this (grey levels along the colour)
+#: is flat and evenly lit: a table or a mat, never left out. An object near enough to fill the
+#: view is shaded across its faces and curves.
+MIN_DROPPED_SPREAD = 20.0
+FLAT_DARK = 100.0
+
+
+def drop_target_colours(rgb: np.ndarray, models: Sequence[BackgroundModel]
+                        ) -> Tuple[List[BackgroundModel], bool]:
+    """The background models less the colours of a target that reaches the image border.
+
+    Near the end of an approach the target fills much of the view and crosses the border, where
+    the background model samples it: its colour would then be background and only its rim or
+    highlight found. A border colour is the target's when the image centre has it
+    (:data:`CENTRE_SHARE` of the centre patch in its band) and the pixels of that colour
+    connected to the centre reach the border; a table's second colour under an empty centre
+    (tiles, planks) is cut off from the border by the first. At least one model stays.
+
+    Returns:
+        ``(models, dropped)``: ``dropped`` is True when a colour was left out (the target may
+        then be larger than ``Params.max_area_fraction`` of the frame).
+    """
+    if len(models) < 2:
+        return list(models), False
+    h, w = rgb.shape[:2]
+    r = max(1, int(round(CENTRE_FRACTION * min(h, w) / 2)))
+    y0, y1, x0, x1 = h // 2 - r, h // 2 + r, w // 2 - r, w // 2 + r
+    kept, dropped = [], False
+    for m in models:
+        if m.spread < MIN_DROPPED_SPREAD and float(m.frame[0] @ m.colour) < FLAT_DARK:
+            kept.append(m)
+            continue
+        band = cv2.compare(cv2.bitwise_and(_classes(rgb, m), _BAND), 0, cv2.CMP_GT)
+        patch = band[y0:y1, x0:x1]
+        if cv2.countNonZero(patch) < CENTRE_SHARE * patch.size:
+            kept.append(m)
+            continue
+        # the band's pixels connected to the centre (flood fill of the 255s from there)
+        seed = tuple(int(v) for v in np.argwhere(patch > 0)[0][::-1] + (x0, y0))
+        cv2.floodFill(band, None, seed, 128, flags=4)
+        reaches = (np.any(band[0] == 128) or np.any(band[-1] == 128) or np.any(band[:, 0] == 128)
+                   or np.any(band[:, -1] == 128))
+        if reaches:
+            dropped = True
+        else:
+            kept.append(m)
+    if not kept:
+        return list(models), False
+    return kept, dropped
 
 
 #: A darker ambiguous region that touches an object is that object's cast shadow unless it

@@ -22,10 +22,9 @@ from fastorient.vision import steps
 MIN_CHROMA_DISTANCE = 40.0
 #: Each part holds at least this share of the region's pixels.
 MIN_PART_SHARE = 0.15
-#: Parts line up when the other part's centroid lies within this many of a part's minor axis
-#: lengths of its long axis, and their axes are within MAX_AXIS_DEG of each other.
+#: Parts line up when the other part's centroid lies within this many of the more elongated
+#: part's minor axis lengths of its long axis.
 LINE_UP_MINOR = 0.75
-MAX_AXIS_DEG = 25.0
 #: A part whose bounding box lies this much inside the other's is enclosed (a label).
 ENCLOSED_SHARE = 0.9
 #: At most this many pixels are sampled for the two colours.
@@ -62,13 +61,12 @@ def _largest_part(mask: np.ndarray, min_area: float) -> Optional[steps.Region]:
 
 
 def _line_up(a: steps.Region, b: steps.Region) -> bool:
-    """Whether ``b`` lies along ``a``'s long axis (or ``a`` along ``b``'s)."""
-    def along(p: steps.Region, q: steps.Region) -> bool:
-        c, s = math.cos(p.orientation), -math.sin(p.orientation)   # image y points down
-        dx, dy = q.centroid[0] - p.centroid[0], q.centroid[1] - p.centroid[1]
-        return abs(-s * dx + c * dy) <= LINE_UP_MINOR * max(p.minor_axis, 1.0)
-    diff = abs(math.degrees(math.remainder(a.orientation - b.orientation, math.pi)))
-    return (along(a, b) or along(b, a)) and (diff <= MAX_AXIS_DEG or min(a.elongation, b.elongation) < 1.5)
+    """Whether the less elongated part's centroid lies on the long axis of the more elongated one
+    (a handle beyond a shaft's end, rings beyond the blades)."""
+    p, q = (a, b) if a.elongation >= b.elongation else (b, a)
+    c, s = math.cos(p.orientation), -math.sin(p.orientation)   # image y points down
+    dx, dy = q.centroid[0] - p.centroid[0], q.centroid[1] - p.centroid[1]
+    return abs(-s * dx + c * dy) <= LINE_UP_MINOR * max(p.minor_axis, 1.0)
 
 
 def _enclosed(inner: steps.Region, outer: steps.Region) -> bool:

@@ -1,0 +1,147 @@
+"""Improved mode on the hard cases of issue 14: gray parts, targets reaching the border, touching
+objects (synthetic frames, no simulator)."""
+import math
+
+import numpy as np
+import pytest
+
+from fastorient import FastOrient
+from fastorient.vision import foreground, parts
+from fastorient.vision.axial import axial_difference
+from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
+
+IMPROVED = FastOrient()
+
+
+def _rect(u0, u1, v0, v1):
+    return np.array([[u0, v0], [u1, v0], [u1, v1], [u0, v1]], float)
+
+
+def _ellipse(a, b, du=0.0, dv=0.0, n=40):
+    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    return np.stack([du + a * np.cos(t), dv + b * np.sin(t)], 1)
+
+
+def _gray_board(rng, level):
+    board = np.broadcast_to(np.array([level, level, level], np.float32), (480, 640, 3)).copy()
+    return board
+
+
+def _error_deg(det, truth):
+    return abs(math.degrees(axial_difference(det.object_angle, truth)))
+
+
+def _iou(a, b):
+    return (a & b).sum() / max(1, (a | b).sum())
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("blade", [0.65, 1.25])   # darker, brighter than the board
+def test_scissors_keep_their_gray_blades(seed, blade):
+    """Red rings and steel blades: the blades (in the board's shadow or highlight band) are part
+    of the object, not its shadow; the old rule found the rings only, 66-82 degrees off."""
+    rng = np.random.default_rng(seed)
+    g = 150.0
+    s, angle = 260.0, rng.uniform(-1.5, 1.5)
+    steel = (int(g * blade),) * 3
+    red = (200, 40, 40)
+    spec = ObjectSpec("scissors", (320, 240), angle, [
+        (_ellipse(s * .1, s * .08, du=-s * .38, dv=-s * .07), red),
+        (_ellipse(s * .1, s * .08, du=-s * .38, dv=s * .07), red),
+        (_ellipse(s * .05, s * .04, du=-s * .38, dv=-s * .07), None),
+        (_ellipse(s * .05, s * .04, du=-s * .38, dv=s * .07), None),
+        (np.array([[-s * .28, -s * .05], [s * .5, -s * .01], [s * .5, s * .01], [-s * .28, s * .05]]),
+         steel)], shadow=0.3, shadow_offset=(8.0, 6.0))
+    rgb, masks = render([spec], _gray_board(rng, g), rng, noise=2.0)
+    truth, _ = mask_orientation(masks[0])
+    det = IMPROVED.detect(rgb)
+    assert det.found
+    assert _error_deg(det, truth) <= 10
+    assert _iou(det.mask, masks[0]) >= 0.5
+
+
+def test_a_cast_shadow_is_still_left_out():
+    rng = np.random.default_rng(7)
+    spec = ObjectSpec("bar", (320, 240), 0.4, [(_rect(-120, 120, -25, 25), (40, 90, 200))],
+                      shadow=0.4, shadow_offset=(14.0, 10.0))
+    rgb, masks = render([spec], make_background("beige", rng), rng, noise=2.0)
+    det = IMPROVED.detect(rgb)
+    assert det.found
+    extra = det.mask & ~masks[0]
+    assert extra.sum() < 0.08 * masks[0].sum()
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_target_crossing_the_border_is_found(seed):
+    """A long cylinder across the view (a rolling pin, a bottle on its side, shaded across its
+    width): the border model samples it, yet it is not background."""
+    rng = np.random.default_rng(seed)
+    length, width = rng.uniform(700, 900), rng.uniform(90, 150)
+    angle = rng.uniform(-1.4, 1.4)
+    colour = rng.integers(60, 220, 3)
+    stripes = [(_rect(-length / 2, length / 2, -width * f / 2, width * f / 2),
+                tuple(int(c * shade) for c in colour))
+               for f, shade in ((1.0, 0.55), (0.75, 0.75), (0.45, 0.9), (0.2, 1.0))]
+    spec = ObjectSpec("bar", (320, 240), angle, stripes)
+    rgb, masks = render([spec], make_background(("beige", "white", "wood")[seed % 3], rng), rng)
+    truth, _ = mask_orientation(masks[0])
+    det = IMPROVED.detect(rgb)
+    assert det.found and _error_deg(det, truth) <= 10
+    assert _iou(det.mask, masks[0]) >= 0.5
+
+
+def test_a_flat_mat_under_an_empty_centre_is_table():
+    """The desk's black mat reaches the border and lies under the centre, but it is flat and
+    evenly lit: it stays background (nothing found), as an empty desk must be."""
+    rng = np.random.default_rng(3)
+    rgb, _ = render([], make_background("desk", rng), rng, noise=2.0)
+    work, _ = IMPROVED._working_image(rgb)
+    from fastorient.vision import steps
+    models = steps.background_models(work, IMPROVED.params)
+    kept, dropped = foreground.drop_target_colours(work, models)
+    assert len(models) == 2 and not dropped and len(kept) == 2
+    assert not IMPROVED.detect(rgb).found
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_touching_objects_of_two_colours_give_the_one_nearest_the_centre(seed):
+    rng = np.random.default_rng(seed)
+    a1 = rng.uniform(-1.5, 1.5)
+    a2 = a1 + rng.choice([-1, 1]) * rng.uniform(0.7, 1.4)
+    c1, c2 = ((200, 40, 40), (230, 200, 40), (40, 90, 200), (30, 150, 60))[seed % 4], (140, 50, 160)
+    w1, w2, l2 = 50.0, 60.0, 220.0
+    across = np.array([math.sin(a1), math.cos(a1)])
+    offset = w1 / 2 + abs(w2 / 2 * math.cos(a2 - a1)) + abs(l2 / 2 * math.sin(a2 - a1)) * 0.8
+    centre = np.array([320.0, 240.0])
+    s1 = ObjectSpec("bar", tuple(centre), a1, [(_rect(-130, 130, -w1 / 2, w1 / 2), c1)])
+    s2 = ObjectSpec("bar", tuple(centre + across * offset), a2,
+                    [(_rect(-l2 / 2, l2 / 2, -w2 / 2, w2 / 2), c2)])
+    rgb, masks = render([s1, s2], make_background("white", rng), rng)
+    assert (masks[0] & np.roll(masks[1], 3, axis=0)).any() or (masks[0] & np.roll(masks[1], -3, axis=0)).any()
+    truth, _ = mask_orientation(masks[0])
+    det = IMPROVED.detect(rgb)
+    assert det.found and _error_deg(det, truth) <= 10
+    assert (det.mask & masks[1]).sum() < 0.2 * det.mask.sum()
+
+
+@pytest.mark.parametrize("angle", [-1.0, 0.2, 1.3])
+def test_a_two_coloured_tool_is_not_split(angle):
+    """A screwdriver's red handle and steel shaft line up: one object."""
+    rng = np.random.default_rng(11)
+    spec = ObjectSpec("screwdriver", (320, 240), angle, [
+        (_rect(-140, -20, -18, 18), (200, 40, 40)), (_rect(-20, 140, -6, 6), (90, 90, 95))])
+    rgb, masks = render([spec], make_background("beige", rng), rng)
+    det = IMPROVED.detect(rgb)
+    truth, _ = mask_orientation(masks[0])
+    assert det.found and _error_deg(det, truth) <= 10
+    assert det.mask[masks[0]].mean() > 0.8
+
+
+def test_split_touching_leaves_one_coloured_regions_alone():
+    rng = np.random.default_rng(2)
+    spec = ObjectSpec("bar", (320, 240), 0.3, [(_rect(-150, 150, -30, 30), (40, 90, 200))],
+                      highlight=0.6)
+    rgb, masks = render([spec], make_background("white", rng), rng)
+    det = IMPROVED.detect(rgb)
+    assert det.found and _iou(det.mask, masks[0]) > 0.85
+    assert parts.MIN_CHROMA_DISTANCE > 0
