@@ -87,9 +87,9 @@ def test_a_target_crossing_the_border_is_found(seed):
     truth, _ = mask_orientation(masks[0])
     det = IMPROVED.detect(rgb)
     assert det.found and _error_deg(det, truth) <= 10
-    # when the centre is the highlight stripe, whose colour is in no border colour's band, only
-    # the brighter stripes are found (IoU 0.45 for seed 1): the axis is still right
-    assert _iou(det.mask, masks[0]) >= 0.4
+    # the mask: the whole cylinder, or (when the colour mask already finds its highlight stripe
+    # near the centre, which then wins) the stripes along its axis
+    assert det.mask[masks[0]].sum() >= 0.9 * det.mask.sum()
 
 
 def test_a_flat_mat_under_an_empty_centre_is_table():

@@ -153,9 +153,10 @@ class FastOrient:
         mask, _, scale, _ = self._segment(validate_rgb(rgb))
         return mask, scale
 
-    def _segment(self, rgb: np.ndarray) -> Tuple[np.ndarray, np.ndarray, float, bool]:
-        """``(mask, working image, scale, large)`` of a validated frame; ``large``: the target
-        reaches the border and may be larger than ``max_area_fraction`` (improved mode)."""
+    def _segment(self, rgb: np.ndarray):
+        """``(mask, working image, scale, reduced)`` of a validated frame; ``reduced``: in improved
+        mode, the background models less the colours of a target that may reach the border
+        (:func:`~fastorient.vision.foreground.drop_target_colours`), or None."""
         p = self.params
         work, scale = self._working_image(rgb)
         n_pixels = work.shape[0] * work.shape[1]
@@ -169,11 +170,12 @@ class FastOrient:
             mask = steps.open_close(mask, p.kernel(p.open_kernel, scale),
                                     p.kernel(p.close_kernel, scale))
         else:
-            models, large = drop_target_colours(work, steps.background_models(work, p))
+            models = steps.background_models(work, p)
             mask = self._colour_mask(work, models, scale)
             # holes are filled by taking outer contours (steps.contour_regions)
-            return mask, work, scale, large
-        return mask, work, scale, False
+            kept, dropped = drop_target_colours(work, models)
+            return mask, work, scale, kept if dropped else None
+        return mask, work, scale, None
 
     def _colour_mask(self, work: np.ndarray, models, scale: float) -> np.ndarray:
         p = self.params
@@ -202,7 +204,7 @@ class FastOrient:
         p = self.params
         height, width = rgb.shape[:2]
         search = _search_mask(search_mask, (height, width))
-        mask, work, scale, large = self._segment(rgb)
+        mask, work, scale, reduced = self._segment(rgb)
         n_pixels = mask.shape[0] * mask.shape[1]
         min_area = p.pixels(p.min_area_fraction, n_pixels)
         size = (mask.shape[1], mask.shape[0])
@@ -219,7 +221,7 @@ class FastOrient:
             else:
                 target = None
         else:
-            target, candidates = self._improved_target(work, mask, scale, search, large)
+            target, candidates = self._improved_target(work, mask, scale, search, reduced)
             if target is not None:
                 full_mask, bbox = self._contour_mask(target.contour, scale, (height, width))
         if target is None:
@@ -245,29 +247,46 @@ class FastOrient:
         )
 
     def _improved_target(self, work: np.ndarray, mask: np.ndarray, scale: float,
-                         search: Optional[np.ndarray], large: bool):
+                         search: Optional[np.ndarray], reduced):
         """``(target, candidates)`` of improved mode: the region nearest the centre that stands
-        out, from the colour mask (``mask``), else from the edge cue (gray on gray). A region
-        larger than ``max_area_fraction`` of the frame is background, unless ``large`` (the
-        target reaches the border: :func:`~fastorient.vision.foreground.drop_target_colours`)."""
+        out, from the first of these cues that has one:
+
+        1. the colour mask (``mask``), when its target is near the image centre or there is no
+           ``reduced`` model set;
+        2. the colour mask of the ``reduced`` models (a target reaching the border), where
+           regions up to :data:`LARGE_AREA_FRACTION` of the frame count;
+        3. the edge cue (gray on gray);
+        4. the colour mask's target, wherever it is.
+        """
         p = self.params
         n_pixels = mask.shape[0] * mask.shape[1]
         min_area = p.pixels(p.min_area_fraction, n_pixels)
         size = (mask.shape[1], mask.shape[0])
         close = p.kernel(p.close_kernel, scale)
-        candidates = []
-        # the opening of the edge cue is wider than an outline: outlines that enclose nothing go
-        cues = ((lambda: mask, LARGE_AREA_FRACTION if large else p.max_area_fraction),
-                (lambda: edge_mask(work, p.border_fraction, close, close + 2), p.max_area_fraction))
-        for cue, max_fraction in cues:
-            found = steps.contour_regions(cue(), min_area, p.pixels(max_fraction, n_pixels))
+
+        def nearest(cue_mask, max_fraction):
+            found = steps.contour_regions(cue_mask, min_area, p.pixels(max_fraction, n_pixels))
             if search is not None:
                 found = [r for r in found if _contour_in(r, search)]
-            target = _nearest_standing_out(work, found, size)
-            if target is not None:
-                return split_touching(work, target, min_area, size, close), found
-            candidates = candidates or found
-        return None, candidates
+            return _nearest_standing_out(work, found, size), found
+
+        first, candidates = nearest(mask, p.max_area_fraction)
+        target = first
+        if first is not None and reduced is not None and not _near_centre(first, size):
+            target = None
+        if target is None and reduced is not None:
+            target, found = nearest(self._colour_mask(work, reduced, scale), LARGE_AREA_FRACTION)
+            candidates = found if target is not None else candidates
+        if target is None and first is None:
+            # the opening is wider than an outline, so outlines that enclose nothing go
+            target, found = nearest(edge_mask(work, p.border_fraction, close, close + 2),
+                                    p.max_area_fraction)
+            candidates = found if target is not None else candidates
+        if target is None:
+            target = first
+        if target is None:
+            return None, candidates
+        return split_touching(work, target, min_area, size, close), candidates
 
     # ------------------------------------------------------------------ several frames
     def estimate(self, frames: Iterable[np.ndarray], search_mask: Optional[np.ndarray] = None) -> Estimate:
@@ -423,6 +442,9 @@ def _label_in(labels: np.ndarray, region: steps.Region, search: np.ndarray) -> b
 #: this fraction of the frame; one that covers all of it cannot be told from the table.
 LARGE_AREA_FRACTION = 0.97
 
+#: A target whose centroid is within this fraction of the frame width of the centre is "near".
+NEAR_CENTRE = 0.1
+
 #: Improved mode tries this many regions, nearest the centre first, for one that stands out.
 MAX_TRIES = 3
 
@@ -435,3 +457,8 @@ def _nearest_standing_out(work: np.ndarray, candidates, size) -> Optional[steps.
         if stands_out(work, _contour_roi(region), region.bbox):
             return region
     return None
+
+
+def _near_centre(region: steps.Region, size) -> bool:
+    cx, cy = (size[0] - 1) / 2.0, (size[1] - 1) / 2.0
+    return math.hypot(region.centroid[0] - cx, region.centroid[1] - cy) <= NEAR_CENTRE * size[0]
