@@ -96,6 +96,27 @@ def pixel_noise(image: np.ndarray) -> float:
                0.5 * float(np.linalg.norm(mean)))
 
 
+#: pixel_noise <= NOISE_BOUND * |mean |neighbour difference|| (see noise_bound)
+NOISE_BOUND = 4.0 * 1.4826 / math.sqrt(2.0)
+
+
+def noise_bound(image: np.ndarray) -> float:
+    """An upper bound of :func:`pixel_noise` from the mean absolute neighbour differences.
+
+    Each of pixel_noise's three estimates is at most 1.05 times the norm of the per-channel
+    75th percentiles of the differences, or half the norm of their means; by Markov's inequality
+    a 75th percentile is at most 4 times the mean.
+    """
+    h, w = image.shape[:2]
+    if h < 2 or w < 2:
+        return 0.0
+    dx = cv2.mean(cv2.absdiff(image[:, 1:], image[:, :-1]))[:3]
+    dy = cv2.mean(cv2.absdiff(image[1:], image[:-1]))[:3]
+    n_x, n_y = h * (w - 1), (h - 1) * w
+    mean = (np.asarray(dx) * n_x + np.asarray(dy) * n_y) / (n_x + n_y)
+    return NOISE_BOUND * float(np.linalg.norm(mean))
+
+
 def _target_and_ring(image: np.ndarray, region: np.ndarray, bbox):
     """``(roi, inside, ring)``: the target's neighbourhood in ``image`` and two uint8 masks of it,
     or None when the target is empty or fills its neighbourhood (no ring)."""
@@ -136,6 +157,14 @@ def target_contrast(image: np.ndarray, region: np.ndarray, bbox: Tuple[int, int,
     if parts is None:
         return 0.0
     roi, inside, ring = parts
+    if math.isfinite(enough):
+        # a cheap bound first: pixel_noise is at most NOISE_BOUND times the norm of the mean
+        # absolute neighbour difference (Markov: the 75th percentile of |d| is at most 4 times
+        # its mean), so a target that clears ``enough`` against the bound clears it against
+        # the noise itself
+        dist = float(np.linalg.norm(np.subtract(cv2.mean(roi, inside)[:3], cv2.mean(roi, ring)[:3])))
+        if dist >= enough * max(1.0, noise_bound(roi)):
+            return dist / max(1.0, noise_bound(roi))
     noise = max(1.0, pixel_noise(roi))
     mean = float(np.linalg.norm(np.subtract(cv2.mean(roi, inside)[:3], cv2.mean(roi, ring)[:3]))) / noise
     if mean >= enough:

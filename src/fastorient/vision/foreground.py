@@ -87,11 +87,12 @@ def drop_target_colours(rgb: np.ndarray, models: Sequence[BackgroundModel]
         if m.spread < MIN_DROPPED_SPREAD and float(m.frame[0] @ m.colour) < FLAT_DARK:
             kept.append(m)
             continue
-        band = cv2.compare(cv2.bitwise_and(_classes(rgb, m), _BAND), 0, cv2.CMP_GT)
-        patch = band[y0:y1, x0:x1]
+        patch = cv2.compare(cv2.bitwise_and(_classes(rgb[y0:y1, x0:x1], m), _BAND), 0, cv2.CMP_GT)
         if cv2.countNonZero(patch) < CENTRE_SHARE * patch.size:
             kept.append(m)
             continue
+        band = cv2.compare(cv2.bitwise_and(_classes(rgb, m), _BAND), 0, cv2.CMP_GT)
+        patch = band[y0:y1, x0:x1]
         # the band's pixels connected to the centre (flood fill of the 255s from there)
         seed = tuple(int(v) for v in np.argwhere(patch > 0)[0][::-1] + (x0, y0))
         cv2.floodFill(band, None, seed, 128, flags=4)
@@ -168,16 +169,17 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
     keep[0] = 0
     keep[touching] = 0
     touching = touching[touching > 0]
-    if touching.size:
-        # how far each touching region reaches out of the objects (pixels)
-        reach = cv2.distanceTransform(cv2.bitwise_not(casters), cv2.DIST_L2, 3)
-        for label in touching:
-            x, y, w, h, area = (int(v) for v in stats[label])
-            # (numpy: OpenCV takes a ROI of four or fewer pixels for a scalar)
-            inside = (labels[y:y + h, x:x + w] == label).view(np.uint8)
-            far = cv2.minMaxLoc(reach[y:y + h, x:x + w], inside)[1]
-            if far > SHADOW_REACH * np.sqrt(area):
-                keep[label] = 255
+    height, width = dark.shape
+    for label in touching:
+        x, y, w, h, area = (int(v) for v in stats[label])
+        # how far the region reaches out of the objects (pixels), over its box and a margin
+        x0, y0 = max(0, x - 2), max(0, y - 2)
+        x1, y1 = min(width, x + w + 2), min(height, y + h + 2)
+        reach = cv2.distanceTransform(cv2.bitwise_not(casters[y0:y1, x0:x1]), cv2.DIST_L2, 3)
+        # (numpy: OpenCV takes a ROI of four or fewer pixels for a scalar)
+        inside = (labels[y0:y1, x0:x1] == label).view(np.uint8)
+        if cv2.minMaxLoc(reach, inside)[1] > SHADOW_REACH * math.sqrt(area):
+            keep[label] = 255
     return cv2.bitwise_or(objects, keep[labels])
 
 

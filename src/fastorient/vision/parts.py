@@ -98,6 +98,16 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
     cv2.drawContours(inside, [target.contour - np.array([x, y], dtype=target.contour.dtype)], -1,
                      255, thickness=cv2.FILLED)
     roi = work[y:y + h, x:x + w]
+    # one colour, shaded (the usual case): the colours' spread is along their mean colour, as
+    # shading scales a colour; MIN_CHROMA_DISTANCE / 8 of chromaticity across it is the least
+    # that two colours in MIN_PART_SHARE / 1 - MIN_PART_SHARE would show
+    mean, std = (v.ravel() for v in cv2.meanStdDev(roi, mask=inside))
+    norm = float(np.linalg.norm(mean))
+    if norm > 1.0:
+        along = mean / norm
+        across = std - along * float(std @ along)
+        if 255.0 * float(np.linalg.norm(across)) / norm < MIN_CHROMA_DISTANCE / 8:
+            return target
     # samples on a grid of about _SAMPLES points over the region
     step = max(1, int(math.sqrt(target.area / _SAMPLES)))
     pixels = roi[::step, ::step][inside[::step, ::step] > 0].astype(np.float32)
