@@ -158,29 +158,49 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
     dark = cv2.bitwise_and(weak, dark)
     bright = cv2.bitwise_and(weak, cv2.bitwise_not(dark))
     objects = cv2.bitwise_or(strong, bright)
-    n, labels, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
-        dark, 8, cv2.CV_32S, cv2.CCL_GRANA)
-    if n <= 1:
-        return objects
-    # casters are clear foreground regions, not specks (terrazzo chips, noise)
-    casters = cv2.morphologyEx(objects, cv2.MORPH_OPEN, _ellipse(5))
-    touching = np.unique(labels[cv2.bitwise_and(cv2.dilate(casters, _ellipse(3)), dark) > 0])
-    keep = np.full(n, 255, np.uint8)
-    keep[0] = 0
-    keep[touching] = 0
-    touching = touching[touching > 0]
+    shadows = _shadows(dark, objects)
+    if shadows is None:
+        return cv2.bitwise_or(objects, dark)
+    return cv2.bitwise_or(objects, cv2.bitwise_and(dark, cv2.bitwise_not(shadows)))
+
+
+def _shadows(dark: np.ndarray, objects: np.ndarray):
+    """The darker ambiguous regions that are cast shadows (uint8 0/255), or None for none.
+
+    Worked out at half the mask's resolution (the regions are blobs of at least the smallest
+    object's area; the reach test is scale-free), then brought back to the mask's size.
+    """
     height, width = dark.shape
+    size = (max(1, width // 2), max(1, height // 2))
+    dark_s = cv2.resize(dark, size, interpolation=cv2.INTER_NEAREST)
+    n, labels, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
+        dark_s, 8, cv2.CV_32S, cv2.CCL_GRANA)
+    if n <= 1:
+        return None
+    # casters are clear foreground regions, not specks (terrazzo chips, noise)
+    casters = cv2.morphologyEx(cv2.resize(objects, size, interpolation=cv2.INTER_NEAREST),
+                               cv2.MORPH_OPEN, _ellipse(3))
+    touching = np.unique(labels[cv2.bitwise_and(cv2.dilate(casters, _ellipse(3)), dark_s) > 0])
+    touching = touching[touching > 0]
+    if touching.size == 0:
+        return None
+    shadow = np.zeros(n, np.uint8)
+    h_s, w_s = dark_s.shape
     for label in touching:
         x, y, w, h, area = (int(v) for v in stats[label])
         # how far the region reaches out of the objects (pixels), over its box and a margin
         x0, y0 = max(0, x - 2), max(0, y - 2)
-        x1, y1 = min(width, x + w + 2), min(height, y + h + 2)
+        x1, y1 = min(w_s, x + w + 2), min(h_s, y + h + 2)
         reach = cv2.distanceTransform(cv2.bitwise_not(casters[y0:y1, x0:x1]), cv2.DIST_L2, 3)
         # (numpy: OpenCV takes a ROI of four or fewer pixels for a scalar)
         inside = (labels[y0:y1, x0:x1] == label).view(np.uint8)
-        if cv2.minMaxLoc(reach, inside)[1] > SHADOW_REACH * math.sqrt(area):
-            keep[label] = 255
-    return cv2.bitwise_or(objects, keep[labels])
+        if cv2.minMaxLoc(reach, inside)[1] <= SHADOW_REACH * math.sqrt(area):
+            shadow[label] = 255
+    if not shadow.any():
+        return None
+    # the shadows back at full size, a pixel wider so that their edges go with them
+    back = cv2.resize(shadow[labels], (width, height), interpolation=cv2.INTER_NEAREST)
+    return cv2.dilate(back, _ellipse(3))
 
 
 # Edge cue (improved mode's fallback): a gray, white or metallic object on a table of its own
