@@ -27,6 +27,8 @@ MIN_PART_SHARE = 0.15
 LINE_UP_MINOR = 0.75
 #: A part whose bounding box lies this much inside the other's is enclosed (a label).
 ENCLOSED_SHARE = 0.9
+#: A region this convex (area / convex hull area) or more is never split.
+MIN_SOLIDITY_TO_SPLIT = 0.92
 #: At most this many pixels are sampled for the two colours.
 _SAMPLES = 150
 
@@ -92,6 +94,10 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
         A region (with contour, in ``work``'s coordinates).
     """
     if target.area < 2 * min_area:
+        return target
+    # two objects that touch make a concave outline; a convex one is one object
+    hull = cv2.contourArea(cv2.convexHull(target.contour))
+    if hull <= 0 or target.area >= MIN_SOLIDITY_TO_SPLIT * hull:
         return target
     x, y, w, h = target.bbox
     inside = np.zeros((h, w), np.uint8)
