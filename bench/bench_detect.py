@@ -7,8 +7,8 @@ remove_small_objects, binary_fill_holes, binary opening/closing, regionprops) an
 ``cv2.cvtColor`` RGB->HSV of the same frames. OpenCV runs single-threaded
 (``cv2.setNumThreads(1)``), so every figure is one core.
 
-Targets (issue 2): detect >= 50x faster than the scikit-image port, within 5x one HSV
-conversion, median under 2 ms.
+Targets: detect >= 50x faster than the scikit-image port (issue 2), within 3x one HSV
+conversion (issue 14), median under 2 ms.
 """
 from __future__ import annotations
 
@@ -105,7 +105,7 @@ def main(argv=None) -> int:
     row("scikit-image port of the paper", t_sk)
     med_imp, med_sk, med_hsv = np.median(t_imp), np.median(t_sk), np.median(t_hsv)
     print(f"  ratio scikit-image port / detect        {med_sk / med_imp:7.1f}x   (target >= 50x)")
-    print(f"  ratio detect / one HSV conversion       {med_imp / med_hsv:7.2f}x   (target <= 5x)")
+    print(f"  ratio detect / one HSV conversion       {med_imp / med_hsv:7.2f}x   (target <= 3x)")
     print(f"  ratio scikit-image port / paper detect  {med_sk / np.median(t_pap):7.1f}x")
     print(f"  detect median {med_imp:.3f} ms             (target < 2 ms)")
     # the port and the paper mode implement the same steps: their angles should agree

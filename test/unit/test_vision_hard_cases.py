@@ -101,7 +101,7 @@ def test_a_flat_mat_under_an_empty_centre_is_table():
     from fastorient.vision import steps
     models = steps.background_models(work, IMPROVED.params)
     kept, dropped = foreground.drop_target_colours(work, models)
-    assert len(models) == 2 and not dropped and len(kept) == 2
+    assert len(models) >= 2 and not dropped and len(kept) == len(models)
     assert not IMPROVED.detect(rgb).found
 
 

@@ -24,7 +24,7 @@ def test_thresholds_scale_with_frame_size():
 
 
 def test_scale_and_kernels():
-    assert Params().scale == 0.5 and Params(mode="paper").scale == 1.0
+    assert Params().scale == pytest.approx(1 / 3) and Params(mode="paper").scale == 1.0
     assert Params(work_scale=0.75).scale == 0.75
     p = Params()
     assert p.kernel(5, 1.0) == 5 and p.kernel(5, 0.5) == 3 and p.kernel(0, 0.5) == 0

@@ -34,7 +34,7 @@ class BackgroundModel:
                                # border_percentile's two ends): shading, texture
 
 
-def border_samples(rgb: np.ndarray, fraction: float, max_samples: int = 600) -> np.ndarray:
+def border_samples(rgb: np.ndarray, fraction: float, max_samples: int = 300) -> np.ndarray:
     """RGB samples (float32, Nx3) from a band around the image border.
 
     The band is ``fraction`` of the shorter side wide; samples are taken on a regular stride so

@@ -13,7 +13,7 @@ Paper mode (``Params(mode="paper")``), at full resolution::
     paint grayscale green -> HSV -> Otsu(S) AND Otsu(V) -> remove small areas -> fill holes
     -> open, close -> regions -> nearest to centre -> plain median -> perpendicular
 
-Improved mode (default), at half resolution (orientation is scale invariant)::
+Improved mode (default), at a third of the resolution (orientation is scale invariant)::
 
     border background model -> pixels off the background (shadow/highlight tolerant)
     -> open, close -> outer contours (= holes filled) within [min, max] area -> nearest to
@@ -32,7 +32,7 @@ from typing import Iterable, List, Optional, Tuple
 import cv2
 import numpy as np
 
-from fastorient.vision import steps
+from fastorient.vision import evidence, steps
 from fastorient.vision.evidence import check_frame_size, stands_out
 from fastorient.vision.foreground import drop_target_colours, edge_mask
 from fastorient.vision.parts import split_touching
@@ -221,7 +221,7 @@ class FastOrient:
             else:
                 target = None
         else:
-            target, candidates = self._improved_target(work, mask, scale, search, reduced)
+            target, candidates = self._improved_target(rgb, work, mask, scale, search, reduced)
             if target is not None:
                 full_mask, bbox = self._contour_mask(target.contour, scale, (height, width))
         if target is None:
@@ -246,7 +246,7 @@ class FastOrient:
             n_regions=len(candidates),
         )
 
-    def _improved_target(self, work: np.ndarray, mask: np.ndarray, scale: float,
+    def _improved_target(self, rgb: np.ndarray, work: np.ndarray, mask: np.ndarray, scale: float,
                          search: Optional[np.ndarray], reduced):
         """``(target, candidates)`` of improved mode: the region nearest the centre that stands
         out, from the first of these cues that has one:
@@ -268,7 +268,7 @@ class FastOrient:
             found = steps.contour_regions(cue_mask, min_area, p.pixels(max_fraction, n_pixels))
             if search is not None:
                 found = [r for r in found if _contour_in(r, search)]
-            return _nearest_standing_out(work, found, size), found
+            return _nearest_standing_out(work, found, size, rgb, scale), found
 
         first, candidates = nearest(mask, p.max_area_fraction)
         target = first
@@ -358,10 +358,13 @@ class FastOrient:
         w, h = int(round(width * scale)), int(round(height * scale))
         if scale >= 1.0 or w < 8 or h < 8:
             return rgb, 1.0
-        if 2 * w == width and 2 * h == height:
-            # halving exactly: every other row, its pixel pairs averaged. Reading half the rows
-            # halves the memory traffic, which is most of the cost of a first look at a frame
-            small = cv2.resize(rgb[::2], (w, h), interpolation=cv2.INTER_LINEAR)
+        k = int(round(1.0 / scale))
+        if k >= 2 and abs(k * scale - 1.0) < 1e-6 and len(range(k // 2, height, k)) >= h:
+            # 1/k exactly: every k-th row, resampled along the row (halving averages pixel
+            # pairs). Reading 1/k of the rows cuts the memory traffic, which is most of the cost
+            # of a first look at a frame
+            rows = rgb[::2] if k == 2 else rgb[k // 2::k][:h]
+            small = cv2.resize(rows, (w, h), interpolation=cv2.INTER_LINEAR)
         else:
             small = cv2.resize(rgb, (w, h), interpolation=cv2.INTER_AREA)
         return small, w / width
@@ -451,14 +454,49 @@ NEAR_CENTRE = 0.1
 MAX_TRIES = 3
 
 
-def _nearest_standing_out(work: np.ndarray, candidates, size) -> Optional[steps.Region]:
+def _nearest_standing_out(work: np.ndarray, candidates, size, rgb: np.ndarray,
+                          scale: float) -> Optional[steps.Region]:
     """The region nearest the image centre, of the first :data:`MAX_TRIES`, that stands out."""
     cx, cy = (size[0] - 1) / 2.0, (size[1] - 1) / 2.0
     ranked = sorted(candidates, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)
     for region in ranked[:MAX_TRIES]:
-        if stands_out(work, _contour_roi(region), region.bbox):
+        if _stands_out(work, region, rgb, scale):
             return region
     return None
+
+
+#: The evidence rule (:mod:`fastorient.vision.evidence`) was set on frames halved by 2x2
+#: averages; a target found at a smaller working scale is judged on such a view of its
+#: neighbourhood, read from the input frame (the noise of a subsampled frame is not the same).
+EVIDENCE_SCALE = 0.5
+
+
+def _stands_out(work: np.ndarray, region: steps.Region, rgb: np.ndarray, scale: float) -> bool:
+    inside = _contour_roi(region)
+    if scale >= EVIDENCE_SCALE - 1e-9:
+        return stands_out(work, inside, region.bbox)
+    if evidence.clearly_stands_out(work, inside, region.bbox):
+        return True
+    f = EVIDENCE_SCALE / scale
+    height, width = rgb.shape[:2]
+    x, y, w, h = region.bbox
+    margin = 2 * int(math.ceil(evidence.RING_FRACTION * math.sqrt(region.area) * f + 4))
+    # the neighbourhood in input pixels, on even coordinates, and its halved view
+    x0 = max(0, (int(x / scale) - margin) // 2 * 2)
+    y0 = max(0, (int(y / scale) - margin) // 2 * 2)
+    x1 = min(width, int(math.ceil((x + w) / scale)) + margin)
+    y1 = min(height, int(math.ceil((y + h) / scale)) + margin)
+    hw, hh = (x1 - x0) // 2, (y1 - y0) // 2
+    if hw < 2 or hh < 2:
+        return stands_out(work, inside, region.bbox)
+    view = cv2.resize(rgb[y0:y0 + 2 * hh:2, x0:x0 + 2 * hw], (hw, hh), interpolation=cv2.INTER_LINEAR)
+    bx, by = int(round(x * f - x0 / 2)), int(round(y * f - y0 / 2))
+    bw, bh = min(int(round(w * f)), hw - max(0, bx)), min(int(round(h * f)), hh - max(0, by))
+    bx, by = max(0, bx), max(0, by)
+    if bw < 1 or bh < 1:
+        return stands_out(work, inside, region.bbox)
+    grown = cv2.resize(inside, (int(round(w * f)), int(round(h * f))), interpolation=cv2.INTER_NEAREST)
+    return stands_out(view, np.ascontiguousarray(grown[:bh, :bw]), (bx, by, bw, bh))
 
 
 def _near_centre(region: steps.Region, size) -> bool:

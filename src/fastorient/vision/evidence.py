@@ -158,19 +158,31 @@ def target_contrast(image: np.ndarray, region: np.ndarray, bbox: Tuple[int, int,
         return 0.0
     roi, inside, ring = parts
     if math.isfinite(enough):
-        # a cheap bound first: pixel_noise is at most NOISE_BOUND times the norm of the mean
-        # absolute neighbour difference (Markov: the 75th percentile of |d| is at most 4 times
-        # its mean), so a target that clears ``enough`` against the bound clears it against
-        # the noise itself
-        dist = float(np.linalg.norm(np.subtract(cv2.mean(roi, inside)[:3], cv2.mean(roi, ring)[:3])))
-        if dist >= enough * max(1.0, noise_bound(roi)):
-            return dist / max(1.0, noise_bound(roi))
+        bounded = _bounded_contrast(roi, inside, ring)
+        if bounded >= enough:
+            return bounded
     noise = max(1.0, pixel_noise(roi))
     mean = float(np.linalg.norm(np.subtract(cv2.mean(roi, inside)[:3], cv2.mean(roi, ring)[:3]))) / noise
     if mean >= enough:
         return mean
     median = float(np.linalg.norm(_medians(_histograms(roi, inside)) - _medians(_histograms(roi, ring))))
     return max(mean, median / noise)
+
+
+def _bounded_contrast(roi: np.ndarray, inside: np.ndarray, ring: np.ndarray) -> float:
+    """The mean-colour contrast against :func:`noise_bound` instead of the noise: at most the
+    contrast itself, and cheap. pixel_noise is at most NOISE_BOUND times the norm of the mean
+    absolute neighbour difference (Markov: the 75th percentile of |d| is at most 4 times its
+    mean), so a target that clears a level against the bound clears it against the noise."""
+    dist = float(np.linalg.norm(np.subtract(cv2.mean(roi, inside)[:3], cv2.mean(roi, ring)[:3])))
+    return dist / max(1.0, noise_bound(roi))
+
+
+def clearly_stands_out(image: np.ndarray, region: np.ndarray, bbox: Tuple[int, int, int, int]) -> bool:
+    """Whether the target reaches :data:`MIN_CONTRAST` against the noise's upper bound (then it
+    stands out; when not, only :func:`stands_out` can tell)."""
+    parts = _target_and_ring(image, region, bbox)
+    return parts is not None and _bounded_contrast(*parts) >= MIN_CONTRAST
 
 
 def stands_out(image: np.ndarray, region: np.ndarray, bbox: Tuple[int, int, int, int]) -> bool:

@@ -23,6 +23,11 @@ PAPER_FRAME_PIXELS = 640 * 480
 
 MODES = ("improved", "paper")
 
+#: Improved mode's default processing scale: a 640x480 frame is looked at as 213x160 (every
+#: third row and column). Orientation is scale invariant, and a third keeps a pen seen from
+#: 35 cm about four pixels wide.
+IMPROVED_SCALE = 1.0 / 3.0
+
 
 @dataclass(frozen=True)
 class Params:
@@ -48,8 +53,9 @@ class Params:
             the opening and closing (ours; scaled with the frame).
         round_elongation: major/minor axis ratio below which an object is round (improved mode
             sets ``is_round``: its orientation does not matter, as the paper notes).
-        work_scale: the image is processed at this scale (``None``: 1.0 in paper mode, 0.5 in
-            improved mode). Orientation and elongation are scale invariant.
+        work_scale: the image is processed at this scale (``None``: 1.0 in paper mode,
+            :data:`IMPROVED_SCALE` in improved mode). Orientation and elongation are scale
+            invariant.
         border_fraction: width of the image border band, as a fraction of the shorter side, used
             to estimate the background colours (improved mode).
         bg_clusters: number of background colour clusters fitted on the border (improved mode).
@@ -155,7 +161,7 @@ class Params:
         """The processing scale actually used (``work_scale`` or the mode's default)."""
         if self.work_scale is not None:
             return float(self.work_scale)
-        return 1.0 if self.paper else 0.5
+        return 1.0 if self.paper else IMPROVED_SCALE
 
     def pixels(self, fraction: float, n_pixels: int) -> int:
         """A pixel-count threshold given as a fraction, for a frame of ``n_pixels``."""

@@ -307,7 +307,11 @@ def contour_regions(mask: np.ndarray, min_area: float = 0, max_area: Optional[fl
     for i, contour in enumerate(contours):
         m = cv2.moments(contour)
         area = m["m00"]
-        if area <= 0 or area < min_area or (max_area is not None and area > max_area):
+        if area <= 0 or (max_area is not None and area > max_area):
+            continue
+        # the polygon through the boundary pixels' centres is about half a perimeter smaller
+        # than the region's pixel count, which is what min_area counts
+        if area < min_area and area + 0.5 * cv2.arcLength(contour, True) + 1.0 < min_area:
             continue
         orientation, major, minor = shape_from_moments(m)
         found.append(Region(label=i, area=int(round(area)),
