@@ -154,9 +154,8 @@ class FastOrient:
         return mask, scale
 
     def _segment(self, rgb: np.ndarray):
-        """``(mask, working image, scale, reduced)`` of a validated frame; ``reduced``: in improved
-        mode, the background models less the colours of a target that may reach the border
-        (:func:`~fastorient.vision.foreground.drop_target_colours`), or None."""
+        """``(mask, working image, scale, models)`` of a validated frame; ``models``: improved
+        mode's background models (None in paper mode)."""
         p = self.params
         work, scale = self._working_image(rgb)
         n_pixels = work.shape[0] * work.shape[1]
@@ -173,8 +172,7 @@ class FastOrient:
             models = steps.background_models(work, p)
             mask = self._colour_mask(work, models, scale)
             # holes are filled by taking outer contours (steps.contour_regions)
-            kept, dropped = drop_target_colours(work, models)
-            return mask, work, scale, kept if dropped else None
+            return mask, work, scale, models
         return mask, work, scale, None
 
     def _colour_mask(self, work: np.ndarray, models, scale: float) -> np.ndarray:
@@ -204,7 +202,7 @@ class FastOrient:
         p = self.params
         height, width = rgb.shape[:2]
         search = _search_mask(search_mask, (height, width))
-        mask, work, scale, reduced = self._segment(rgb)
+        mask, work, scale, models = self._segment(rgb)
         n_pixels = mask.shape[0] * mask.shape[1]
         min_area = p.pixels(p.min_area_fraction, n_pixels)
         size = (mask.shape[1], mask.shape[0])
@@ -221,7 +219,7 @@ class FastOrient:
             else:
                 target = None
         else:
-            target, candidates = self._improved_target(rgb, work, mask, scale, search, reduced)
+            target, candidates = self._improved_target(rgb, work, mask, scale, search, models)
             if target is not None:
                 full_mask, bbox = self._contour_mask(target.contour, scale, (height, width))
         if target is None:
@@ -247,14 +245,15 @@ class FastOrient:
         )
 
     def _improved_target(self, rgb: np.ndarray, work: np.ndarray, mask: np.ndarray, scale: float,
-                         search: Optional[np.ndarray], reduced):
+                         search: Optional[np.ndarray], models):
         """``(target, candidates)`` of improved mode: the region nearest the centre that stands
         out, from the first of these cues that has one:
 
-        1. the colour mask (``mask``), when its target is near the image centre or there is no
-           ``reduced`` model set;
-        2. the colour mask of the ``reduced`` models (a target reaching the border), where
-           regions up to :data:`LARGE_AREA_FRACTION` of the frame count;
+        1. the colour mask (``mask``), when its target is near the image centre;
+        2. the colour mask of the ``models`` less the colours of a target reaching the border
+           (:func:`~fastorient.vision.foreground.drop_target_colours`), where
+           regions up to :data:`LARGE_AREA_FRACTION` of the frame count (the main border
+           colour stays the table's when the first cue found an object away from the centre);
         3. the edge cue (gray on gray);
         4. the colour mask's target, wherever it is.
         """
@@ -271,9 +270,12 @@ class FastOrient:
             return _nearest_standing_out(work, found, size, rgb, scale), found
 
         first, candidates = nearest(mask, p.max_area_fraction)
-        target = first
-        if first is not None and reduced is not None and not _near_centre(first, size):
-            target = None
+        target = first if first is not None and _near_centre(first, size) else None
+        reduced = None
+        if target is None:
+            # an object found away from the centre: the main border colour stays the table's
+            kept, dropped = drop_target_colours(work, models, keep_main=first is not None)
+            reduced = kept if dropped else None
         if target is None and reduced is not None:
             target, found = nearest(self._colour_mask(work, reduced, scale), LARGE_AREA_FRACTION)
             candidates = found if target is not None else candidates

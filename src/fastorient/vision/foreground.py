@@ -62,8 +62,8 @@ MIN_DROPPED_SPREAD = 20.0
 FLAT_DARK = 100.0
 
 
-def drop_target_colours(rgb: np.ndarray, models: Sequence[BackgroundModel]
-                        ) -> Tuple[List[BackgroundModel], bool]:
+def drop_target_colours(rgb: np.ndarray, models: Sequence[BackgroundModel],
+                        keep_main: bool = False) -> Tuple[List[BackgroundModel], bool]:
     """The background models less the colours of a target that reaches the image border.
 
     Near the end of an approach the target fills much of the view and crosses the border, where
@@ -72,6 +72,10 @@ def drop_target_colours(rgb: np.ndarray, models: Sequence[BackgroundModel]
     (:data:`CENTRE_SHARE` of the centre patch in its band) and the pixels of that colour
     connected to the centre reach the border; a table's second colour under an empty centre
     (tiles, planks) is cut off from the border by the first. At least one model stays.
+
+    Args:
+        keep_main: never leave out the first (main) border colour: when an object was found
+            away from the centre, the main colour under the centre is the table.
 
     Returns:
         ``(models, dropped)``: ``dropped`` is True when a colour was left out (the target may
@@ -83,8 +87,9 @@ def drop_target_colours(rgb: np.ndarray, models: Sequence[BackgroundModel]
     r = max(1, int(round(CENTRE_FRACTION * min(h, w) / 2)))
     y0, y1, x0, x1 = h // 2 - r, h // 2 + r, w // 2 - r, w // 2 + r
     kept, dropped = [], False
-    for m in models:
-        if m.spread < MIN_DROPPED_SPREAD and float(m.frame[0] @ m.colour) < FLAT_DARK:
+    for i, m in enumerate(models):
+        if (keep_main and i == 0) or (m.spread < MIN_DROPPED_SPREAD
+                                      and float(m.frame[0] @ m.colour) < FLAT_DARK):
             kept.append(m)
             continue
         patch = cv2.compare(cv2.bitwise_and(_classes(rgb[y0:y1, x0:x1], m), _BAND), 0, cv2.CMP_GT)
