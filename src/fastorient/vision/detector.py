@@ -32,10 +32,9 @@ from typing import Iterable, List, Optional, Tuple
 import cv2
 import numpy as np
 
-from fastorient.vision import evidence, steps
+from fastorient.vision import steps
 from fastorient.vision.evidence import check_frame_size, stands_out
-from fastorient.vision.foreground import drop_target_colours, edge_mask
-from fastorient.vision.parts import split_touching
+from fastorient.vision.target import improved_target
 from fastorient.vision.axial import axial_median, axial_spread, plain_median, plain_spread
 from fastorient.vision.params import Params
 
@@ -219,7 +218,8 @@ class FastOrient:
             else:
                 target = None
         else:
-            target, candidates = self._improved_target(rgb, work, mask, scale, search, models)
+            target, candidates = improved_target(p, rgb, work, mask, scale, search, models,
+                                                 self._colour_mask)
             if target is not None:
                 full_mask, bbox = self._contour_mask(target.contour, scale, (height, width))
         if target is None:
@@ -243,52 +243,6 @@ class FastOrient:
             minor_axis=target.minor_axis / scale,
             n_regions=len(candidates),
         )
-
-    def _improved_target(self, rgb: np.ndarray, work: np.ndarray, mask: np.ndarray, scale: float,
-                         search: Optional[np.ndarray], models):
-        """``(target, candidates)`` of improved mode: the region nearest the centre that stands
-        out, from the first of these cues that has one:
-
-        1. the colour mask (``mask``), when its target is near the image centre;
-        2. the colour mask of the ``models`` less the colours of a target reaching the border
-           (:func:`~fastorient.vision.foreground.drop_target_colours`), where
-           regions up to :data:`LARGE_AREA_FRACTION` of the frame count (the main border
-           colour stays the table's when the first cue found an object away from the centre);
-        3. the edge cue (gray on gray);
-        4. the colour mask's target, wherever it is.
-        """
-        p = self.params
-        n_pixels = mask.shape[0] * mask.shape[1]
-        min_area = p.pixels(p.min_area_fraction, n_pixels)
-        size = (mask.shape[1], mask.shape[0])
-        close = p.kernel(p.close_kernel, scale)
-
-        def nearest(cue_mask, max_fraction):
-            found = steps.contour_regions(cue_mask, min_area, p.pixels(max_fraction, n_pixels))
-            if search is not None:
-                found = [r for r in found if _contour_in(r, search)]
-            return _nearest_standing_out(work, found, size, rgb, scale), found
-
-        first, candidates = nearest(mask, p.max_area_fraction)
-        target = first if first is not None and _near_centre(first, size) else None
-        reduced = None
-        if target is None:
-            # an object found away from the centre: the main border colour stays the table's
-            kept, dropped = drop_target_colours(work, models, keep_main=first is not None)
-            reduced = kept if dropped else None
-        if target is None and reduced is not None:
-            target, found = nearest(self._colour_mask(work, reduced, scale), LARGE_AREA_FRACTION)
-            candidates = found if target is not None else candidates
-        if target is None and first is None:
-            # the opening is wider than an outline, so outlines that enclose nothing go
-            target, found = nearest(edge_mask(work, p.border_fraction, close, close + 2),
-                                    p.max_area_fraction)
-            candidates = found if target is not None else candidates
-        if target is None:
-            target = first
-        if target is None:
-            return None, candidates
-        return split_touching(work, target, min_area, size, close), candidates
 
     # ------------------------------------------------------------------ several frames
     def estimate(self, frames: Iterable[np.ndarray], search_mask: Optional[np.ndarray] = None) -> Estimate:
@@ -418,89 +372,13 @@ def _search_mask(search_mask, shape: Tuple[int, int]) -> Optional[np.ndarray]:
         cv2.compare(m, 0, cv2.CMP_GT)
 
 
-def _contour_roi(region: steps.Region) -> np.ndarray:
-    """The filled contour of ``region`` over its bounding box (uint8 0/255, working scale)."""
-    x, y, w, h = region.bbox
-    roi = np.zeros((h, w), np.uint8)
-    cv2.drawContours(roi, [region.contour - np.array([x, y], dtype=region.contour.dtype)], -1, 255,
-                     thickness=cv2.FILLED)
-    return roi
-
-
 def _label_roi(labels: np.ndarray, region: steps.Region) -> np.ndarray:
     """The labelled region over its bounding box (uint8 0/255)."""
     x, y, w, h = region.bbox
     return cv2.compare(labels[y:y + h, x:x + w], region.label, cv2.CMP_EQ)
 
 
-def _contour_in(region: steps.Region, search: np.ndarray) -> bool:
-    """Whether the filled contour of ``region`` has a pixel in ``search`` (working scale)."""
-    x, y, w, h = region.bbox
-    return cv2.countNonZero(cv2.bitwise_and(_contour_roi(region), search[y:y + h, x:x + w])) > 0
-
-
 def _label_in(labels: np.ndarray, region: steps.Region, search: np.ndarray) -> bool:
     """Whether the labelled region has a pixel in ``search``."""
     x, y, w, h = region.bbox
     return cv2.countNonZero(cv2.bitwise_and(_label_roi(labels, region), search[y:y + h, x:x + w])) > 0
-
-
-#: A target that reaches the border (its colour left out of the background) may cover up to
-#: this fraction of the frame; one that covers all of it cannot be told from the table.
-LARGE_AREA_FRACTION = 0.97
-
-#: A target whose centroid is within this fraction of the frame width of the centre is "near".
-NEAR_CENTRE = 0.1
-
-#: Improved mode tries this many regions, nearest the centre first, for one that stands out.
-MAX_TRIES = 3
-
-
-def _nearest_standing_out(work: np.ndarray, candidates, size, rgb: np.ndarray,
-                          scale: float) -> Optional[steps.Region]:
-    """The region nearest the image centre, of the first :data:`MAX_TRIES`, that stands out."""
-    cx, cy = (size[0] - 1) / 2.0, (size[1] - 1) / 2.0
-    ranked = sorted(candidates, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)
-    for region in ranked[:MAX_TRIES]:
-        if _stands_out(work, region, rgb, scale):
-            return region
-    return None
-
-
-#: The evidence rule (:mod:`fastorient.vision.evidence`) was set on frames halved by 2x2
-#: averages; a target found at a smaller working scale is judged on such a view of its
-#: neighbourhood, read from the input frame (the noise of a subsampled frame is not the same).
-EVIDENCE_SCALE = 0.5
-
-
-def _stands_out(work: np.ndarray, region: steps.Region, rgb: np.ndarray, scale: float) -> bool:
-    inside = _contour_roi(region)
-    if scale >= EVIDENCE_SCALE - 1e-9:
-        return stands_out(work, inside, region.bbox)
-    if evidence.clearly_stands_out(work, inside, region.bbox):
-        return True
-    f = EVIDENCE_SCALE / scale
-    height, width = rgb.shape[:2]
-    x, y, w, h = region.bbox
-    margin = 2 * int(math.ceil(evidence.RING_FRACTION * math.sqrt(region.area) * f + 4))
-    # the neighbourhood in input pixels, on even coordinates, and its halved view
-    x0 = max(0, (int(x / scale) - margin) // 2 * 2)
-    y0 = max(0, (int(y / scale) - margin) // 2 * 2)
-    x1 = min(width, int(math.ceil((x + w) / scale)) + margin)
-    y1 = min(height, int(math.ceil((y + h) / scale)) + margin)
-    hw, hh = (x1 - x0) // 2, (y1 - y0) // 2
-    if hw < 2 or hh < 2:
-        return stands_out(work, inside, region.bbox)
-    view = cv2.resize(rgb[y0:y0 + 2 * hh:2, x0:x0 + 2 * hw], (hw, hh), interpolation=cv2.INTER_LINEAR)
-    bx, by = int(round(x * f - x0 / 2)), int(round(y * f - y0 / 2))
-    bw, bh = min(int(round(w * f)), hw - max(0, bx)), min(int(round(h * f)), hh - max(0, by))
-    bx, by = max(0, bx), max(0, by)
-    if bw < 1 or bh < 1:
-        return stands_out(work, inside, region.bbox)
-    grown = cv2.resize(inside, (int(round(w * f)), int(round(h * f))), interpolation=cv2.INTER_NEAREST)
-    return stands_out(view, np.ascontiguousarray(grown[:bh, :bw]), (bx, by, bw, bh))
-
-
-def _near_centre(region: steps.Region, size) -> bool:
-    cx, cy = (size[0] - 1) / 2.0, (size[1] - 1) / 2.0
-    return math.hypot(region.centroid[0] - cx, region.centroid[1] - cy) <= NEAR_CENTRE * size[0]
