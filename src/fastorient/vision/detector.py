@@ -15,13 +15,16 @@ Paper mode (``Params(mode="paper")``), at full resolution::
 
 Improved mode (default), at a third of the resolution (orientation is scale invariant)::
 
-    border background model -> pixels off the background (shadow/highlight tolerant)
-    -> open, close -> outer contours (= holes filled) within [min, max] area -> nearest to
-    centre -> its second moments -> axial median -> perpendicular; ``is_round`` flag
+    border background model -> pixels off the background (shadow/highlight tolerant; gray
+    parts kept, cast shadows left out) -> open, close -> outer contours (= holes filled) within
+    [min, max] area -> the nearest to the centre, of three, that stands out (else: without the
+    border colours of a target reaching the border; else: the edge cue) -> touching objects
+    split -> its second moments -> axial median -> perpendicular; ``is_round`` flag
 
 In improved mode the opening runs before the hole filling, so that thin lines (tile grout, wood
 grain, cables) cannot close rings that the filling would turn into slabs, and the regions larger
-than ``max_area_fraction`` of the frame are background, never the target.
+than ``max_area_fraction`` of the frame are background, but for a target reaching the border
+(:mod:`fastorient.vision.target`).
 """
 from __future__ import annotations
 
