@@ -55,9 +55,10 @@ def _classes(rgb: np.ndarray, m: BackgroundModel) -> np.ndarray:
 #: wide; a border colour is the target's when this share of the patch is in its band.
 CENTRE_FRACTION = 0.08
 CENTRE_SHARE = 0.6
-#: A border colour whose brightness spreads over less than this (grey levels along the colour)
-#: is flat and evenly lit: a table or a mat, never left out. An object near enough to fill the
-#: view is shaded across its faces and curves.
+#: A dark border colour (brightness along the colour under FLAT_DARK) whose brightness spreads
+#: over less than MIN_DROPPED_SPREAD grey levels is flat and evenly lit: a desk mat or a cloth,
+#: never left out (an empty mat under the centre is not a target). An object near enough to fill
+#: the view is mostly shaded across its faces and curves; a flat dark one is taken for a mat.
 MIN_DROPPED_SPREAD = 20.0
 FLAT_DARK = 100.0
 
