@@ -76,6 +76,19 @@ def node_executable(name):
     sys.exit(f"{name} not found in the devel space: run `make build` and source its setup.bash")
 
 
+def stop_processes(procs, timeout: float = 15.0) -> None:
+    """Stop child processes, last started first: SIGINT (roslaunch and rospy shut down
+    cleanly), then a kill for any still running after ``timeout`` seconds."""
+    for p in reversed(procs):
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+    for p in reversed(procs):
+        try:
+            p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            p.kill()
+
+
 def wait_for_master(timeout=20.0):
     import rosgraph
 
@@ -205,14 +218,7 @@ def main():
         rospy.signal_shutdown("done")
         ok = True
     finally:
-        for p in reversed(procs):
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-        for p in reversed(procs):
-            try:
-                p.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                p.kill()
+        stop_processes(procs)
         if ok:
             shutil.rmtree(tmp, ignore_errors=True)  # kept on failure: nodes.log says why
 

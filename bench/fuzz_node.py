@@ -22,7 +22,6 @@ import collections
 import math
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
@@ -32,7 +31,7 @@ import xmlrpc.client
 
 import numpy as np
 
-from bench_ros import free_port, node_executable, wait_for_master
+from bench_ros import free_port, node_executable, stop_processes, wait_for_master
 
 WARMUP = 300  # fuzz images before the first RSS reading (allocator pools, OpenCV's first calls)
 SETTLE = 20   # real scenes sent right before each RSS reading, so both readings see the same state
@@ -257,14 +256,7 @@ def main():
         print("FUZZ: " + ("FAILED" if failed else "all targets met"))
         rospy.signal_shutdown("done")
     finally:
-        for p in reversed(procs):
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-        for p in reversed(procs):
-            try:
-                p.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                p.kill()
+        stop_processes(procs)
         log.close()
         if failed:
             print(f"(node output kept: {log.name})")
