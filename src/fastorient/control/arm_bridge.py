@@ -259,8 +259,7 @@ class ArmBridge:
             a = self._wrist_axis
             twist[3:] += (wrist_speed - twist[3:] @ a) * a
             mode = "twist+wrist"
-        pos, rot = chain.fk(q)
-        jac = chain.jacobian(q)
+        pos, rot, jac = chain.fk_and_jacobian(q)
         v = np.concatenate([rot @ twist[:3], rot @ twist[3:]])
         notes = []
         lo, hi = self._box

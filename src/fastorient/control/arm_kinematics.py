@@ -233,10 +233,14 @@ class ArmChain:
 
     def jacobian(self, q) -> np.ndarray:
         """6 x N geometric Jacobian [linear; angular] of the tip origin, in the base frame."""
+        return self.fk_and_jacobian(q)[2]
+
+    def fk_and_jacobian(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`fk` and :meth:`jacobian` at ``q`` from one pass down the chain."""
         frames, tip = self._frames(self._q(q))
         z = np.einsum("nij,nj->ni", frames[:, :3, :3], self._axes)  # joint axes in the base
         lever = tip[:3, 3] - frames[:, :3, 3]
-        return np.vstack([np.cross(z, lever).T, z.T])
+        return tip[:3, 3].copy(), tip[:3, :3].copy(), np.vstack([np.cross(z, lever).T, z.T])
 
     def last_axis_in_tip(self) -> np.ndarray:
         """Unit axis of the last joint in the tip frame (constant: only fixed joints follow it)."""

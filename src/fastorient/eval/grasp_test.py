@@ -43,6 +43,9 @@ ACROSS_TOLERANCE_DEG = AFFECTED_DEG
 #: Fingertips beyond the grasp point (m), kept above the table on the reach in.
 FINGERTIP_BEYOND_TCP = 0.025
 LIFT = 0.10
+#: The reach in gives up once the arm has stood this long short of its end (s): the fingertips
+#: are on the table or pushing the object, and waiting longer changes nothing but the run time.
+REACH_STALL_S = 0.25
 
 
 @dataclass(frozen=True)
@@ -122,7 +125,8 @@ def _reach_in(world, centre) -> bool:
     ahead = float(np.dot(tcp - cam.position, axis))
     goal = np.asarray(centre, float).copy()
     goal[2] = max(goal[2], TABLE.top_z + FINGERTIP_BEYOND_TCP * abs(axis[2]) + 0.005)
-    return world.move_camera_linear(goal - axis * ahead, speed=0.2, timeout=4.0)
+    return world.move_camera_linear(goal - axis * ahead, speed=0.2, timeout=2.0,
+                                    stall_time=REACH_STALL_S)
 
 
 def _across_deg(world, round_object: bool) -> float:

@@ -25,6 +25,7 @@ _IK_SEEDS = (
     (0.45, -1.72, -2.54, -2.02, -1.12, -3.14),
 )
 _CLEARANCE = 0.07  # lowest elbow/wrist/tool frame above the table at the approach start (m)
+_STILL_SPEED = 0.02  # rad/s: every arm joint slower than this is an arm at rest
 
 
 class ScriptedMotion:
@@ -35,11 +36,21 @@ class ScriptedMotion:
         self._require_scene()
         return self.robot.joint_states()
 
-    def _wait_arm(self, timeout: float, tol: float = 2e-3) -> bool:
+    def _wait_arm(self, timeout: float, tol: float = 2e-3, stall_time: float | None = None) -> bool:
+        """Step until the arm is at its target and still (True), or ``timeout`` s pass (False).
+
+        With ``stall_time``, also give up (False) once every joint has been still for that long
+        short of the target: the arm is blocked (fingertips on the table, pushing the object).
+        """
+        stall_steps = math.inf if stall_time is None else max(1, int(round(stall_time / TIME_STEP)))
+        still = 0
         for _ in range(int(timeout / TIME_STEP)):
-            if (np.max(np.abs(self.robot.arm_q() - self.robot.arm_target)) < tol
-                    and np.max(np.abs(self.robot.arm_qd())) < 0.02):
+            slow = np.max(np.abs(self.robot.arm_qd())) < _STILL_SPEED
+            if slow and np.max(np.abs(self.robot.arm_q() - self.robot.arm_target)) < tol:
                 return True
+            still = still + 1 if slow else 0
+            if still >= stall_steps:
+                return False
             self.step(1)
         return False
 
@@ -84,10 +95,11 @@ class ScriptedMotion:
         self._frame_cache = None
 
     def move_camera_linear(self, position, rotation=None, speed: float = 0.15,
-                           timeout: float = 10.0) -> bool:
+                           timeout: float = 10.0, stall_time: float | None = None) -> bool:
         """Move the camera in a straight line to ``position`` (keeping or slerping to ``rotation``).
 
-        Returns False (and holds where it is) when a waypoint is out of reach or time runs out.
+        Returns False (and holds where it is) when a waypoint is out of reach or time runs out,
+        or, with ``stall_time`` (s), when the arm stopped short of the end that long (blocked).
         """
         self._require_scene()
         start = self.camera_pose()
@@ -109,7 +121,7 @@ class ScriptedMotion:
                 return False
             self.robot.set_arm_target(q)
             self.step(4)
-        return self._wait_arm(timeout)
+        return self._wait_arm(timeout, stall_time=stall_time)
 
     def move_along_approach(self, fraction: float, speed: float = 0.15,
                             timeout: float = 10.0) -> bool:

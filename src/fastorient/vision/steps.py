@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import List, Optional, Sequence, Tuple
 
 import cv2
@@ -69,8 +70,17 @@ def paint_grayscale_green(rgb: np.ndarray, params: Params) -> Tuple[np.ndarray, 
         m = cv2.inRange(rgb, (lo, lo, lo), (hi, hi, hi))
         paint = m if paint is None else cv2.bitwise_or(paint, m)
     painted = rgb.copy()
-    np.copyto(painted, np.asarray(params.paint_colour, np.uint8), where=(paint > 0)[..., None])
+    cv2.copyTo(_plain(rgb.shape, tuple(params.paint_colour)), paint, painted)
     return painted, dark_scene
+
+
+@lru_cache(maxsize=4)
+def _plain(shape: tuple, colour: tuple) -> np.ndarray:
+    """An image of one colour (read-only; what the paint is copied from under its mask)."""
+    img = np.empty(shape, np.uint8)
+    img[:] = np.asarray(colour, np.uint8)
+    img.flags.writeable = False
+    return img
 
 
 # --------------------------------------------------------------------------- paper: HSV + Otsu
