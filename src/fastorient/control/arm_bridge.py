@@ -47,6 +47,7 @@ import numpy as np
 from fastorient.control.arm_kinematics import ArmChain
 
 _AXES = "xyz"
+_EYE6 = np.eye(6)
 
 
 @dataclass(frozen=True)
@@ -304,7 +305,7 @@ class ArmBridge:
         if jf.shape[1] == 0:
             return qdot
         lam2 = self.config.damping ** 2
-        qf = jf.T @ np.linalg.solve(jf @ jf.T + lam2 * np.eye(6), v)
+        qf = jf.T @ np.linalg.solve(jf @ jf.T + lam2 * _EYE6, v)
         if rows.any():
             a = jf[:3][rows]
             qf = qf - np.linalg.pinv(a, rcond=1e-9) @ (a @ qf)

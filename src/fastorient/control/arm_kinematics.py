@@ -29,6 +29,10 @@ from typing import Optional, Union
 
 import numpy as np
 
+_EYE3 = np.eye(3)
+_EYE4 = np.eye(4)
+_EYE4.flags.writeable = False
+
 
 def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
     """URDF fixed-axis roll-pitch-yaw: ``Rz(yaw) @ Ry(pitch) @ Rx(roll)``."""
@@ -217,8 +221,8 @@ class ArmChain:
     def _frames(self, q):
         """Per joint: its frame (4x4, after its motion) in the base; then the tip frame."""
         s, c = np.sin(q), np.cos(q)
-        rots = np.eye(3) + s[:, None, None] * self._k + (1 - c)[:, None, None] * self._k2
-        t = np.eye(4)
+        rots = _EYE3 + s[:, None, None] * self._k + (1 - c)[:, None, None] * self._k2
+        t = _EYE4                      # never written: each step below makes a new array
         frames = np.empty((self.n_joints, 4, 4))
         for i in range(self.n_joints):
             t = t @ self._origins[i]
@@ -240,7 +244,11 @@ class ArmChain:
         frames, tip = self._frames(self._q(q))
         z = np.einsum("nij,nj->ni", frames[:, :3, :3], self._axes)  # joint axes in the base
         lever = tip[:3, 3] - frames[:, :3, 3]
-        return tip[:3, 3].copy(), tip[:3, :3].copy(), np.vstack([np.cross(z, lever).T, z.T])
+        # z x lever, row by row (np.cross's own products, without its per-call overhead)
+        linear = np.array([z[:, 1] * lever[:, 2] - z[:, 2] * lever[:, 1],
+                           z[:, 2] * lever[:, 0] - z[:, 0] * lever[:, 2],
+                           z[:, 0] * lever[:, 1] - z[:, 1] * lever[:, 0]])
+        return tip[:3, 3].copy(), tip[:3, :3].copy(), np.vstack([linear, z.T])
 
     def last_axis_in_tip(self) -> np.ndarray:
         """Unit axis of the last joint in the tip frame (constant: only fixed joints follow it)."""

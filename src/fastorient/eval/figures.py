@@ -123,7 +123,7 @@ def grasp_figure(records, path: Path) -> Path | None:
                 groups.append((f"{variant.replace('_', ' ')}\n{mode}", sub))
     if not groups:
         return None
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.3))
     for ax, key in zip(axes, ("background", "approach")):
         values = sorted({r[key] for _, sub in groups for r in sub})
         width = 0.8 / len(groups)
@@ -135,8 +135,9 @@ def grasp_figure(records, path: Path) -> Path | None:
         ax.set_ylim(0, 105)
         ax.set_ylabel("lifted and held (%)")
         ax.set_title(f"Grasps by {key}", fontsize=10)
-    axes[0].legend(fontsize=7, loc="lower left")
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()   # below both plots: no bar hidden
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

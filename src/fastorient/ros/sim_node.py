@@ -79,14 +79,12 @@ from geometry_msgs.msg import TransformStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import Float64MultiArray, Header
-from std_srvs.srv import Trigger, TriggerResponse
 
 from fastorient.ros.image_conversion import rgb_to_image
 from fastorient.ros.node_params import (Param, at_least_one, non_negative, positive, read_params)
 from fastorient.ros.pose_conversion import rot_to_quaternion
-from fastorient.ros.sim_commands import CommandRejected, check_motion, pinhole_matrices
-from fastorient.srv import (GetGroundTruth, GetGroundTruthResponse, ResetScene, ResetSceneResponse,
-                            SimMotion, SimMotionResponse, StepSim, StepSimResponse)
+from fastorient.ros.sim_commands import pinhole_matrices
+from fastorient.ros.sim_node_services import EVALUATION_SERVICES, EvaluationServices
 
 
 def _yaw(value):
@@ -152,10 +150,6 @@ PARAMS = {
     "gaze_user_intent": Param("object 0", str, _intent, "what the user looks at first (gaze_user/intent)"),
 }
 
-#: The evaluation's services (none with ~evaluation_services false).
-EVALUATION_SERVICES = ("reset_scene", "get_ground_truth", "motion", "stop", "hide_object", "step")
-
-
 def _transform(stamp, parent, child, trans, quat):
     t = TransformStamped()
     t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
@@ -172,7 +166,7 @@ def _gripper_fields(msg, state, done=True):
     return msg
 
 
-class SimNode:
+class SimNode(EvaluationServices):
     """Reads the private parameters, builds the runner, and connects it to ROS.
 
     Raises:
@@ -230,12 +224,7 @@ class SimNode:
             auto_start=False)
         self.gripper_server.start()
         if cfg["evaluation_services"]:
-            rospy.Service("reset_scene", ResetScene, self._srv_reset)
-            rospy.Service("get_ground_truth", GetGroundTruth, self._srv_ground_truth)
-            rospy.Service("motion", SimMotion, self._srv_motion)
-            rospy.Service("stop", Trigger, self._srv_stop)
-            rospy.Service("hide_object", Trigger, self._srv_hide)
-            rospy.Service("step", StepSim, self._srv_step)
+            self.advertise_services()
 
     # ------------------------------------------------------------ publishing
     def sim_stamp(self):
@@ -332,83 +321,6 @@ class SimNode:
             return _gripper_fields(GripperCommandResult(), self.runner.gripper_state())
         except (TimeoutError, RuntimeError):
             return GripperCommandResult()
-
-    # ------------------------------------------------------------- services
-    def _srv_reset(self, req):
-        if math.isinf(req.yaw):
-            message = f"yaw must be a finite angle in rad (NaN = drawn from the seed), got {req.yaw}"
-            rospy.logerr("sim_node: reset_scene refused: %s", message)
-            return ResetSceneResponse(success=False, message=message)
-        yaw = None if math.isnan(req.yaw) else float(req.yaw)
-        try:
-            self.runner.reset_scene(req.object, req.background, req.approach, yaw, req.seed)
-        except (ValueError, RuntimeError, TimeoutError) as err:
-            rospy.logerr("sim_node: reset_scene refused: %s", err)
-            return ResetSceneResponse(success=False, message=str(err))
-        text = self.runner.scene_text()
-        rospy.loginfo("sim_node: %s", text)
-        return ResetSceneResponse(success=True, message=text)
-
-    def _srv_ground_truth(self, req):
-        try:
-            found = self.runner.ground_truth(with_mask=bool(req.with_mask))
-        except (RuntimeError, ValueError, TimeoutError) as err:
-            return GetGroundTruthResponse(success=False, message=str(err))
-        gt, s = found["truth"], found["scene"]
-        r = GetGroundTruthResponse(success=True, message="")
-        r.object, r.background, r.approach = s.object, s.background, s.approach
-        r.yaw, r.seed, r.round = float(s.yaw), int(s.seed), bool(gt.round)
-        r.object_angle, r.gripper_angle = float(gt.object_angle), float(gt.gripper_angle)
-        r.mask_angle = float("nan") if gt.mask_angle is None else float(gt.mask_angle)
-        r.area = int(gt.area_px or 0)
-        r.visible = bool(gt.visible)
-        r.centroid.x, r.centroid.y = map(float, gt.centroid_px)
-        r.distance, r.held, r.lift_height = float(gt.distance), bool(gt.held), float(gt.lift_height)
-        (r.object_pose.position.x, r.object_pose.position.y,
-         r.object_pose.position.z) = map(float, gt.object_position)
-        (r.object_pose.orientation.x, r.object_pose.orientation.y, r.object_pose.orientation.z,
-         r.object_pose.orientation.w) = map(float, gt.object_quaternion)
-        r.wrist_angle = float(gt.wrist_angle)
-        r.insert_limit = float(found["insert_limit"])
-        r.sim_time = float(found["sim_time"])
-        return r
-
-    def _srv_motion(self, req):
-        try:
-            fraction = check_motion(req.kind, req.value)
-        except CommandRejected as err:
-            rospy.logerr("sim_node: motion refused: %s", err)
-            return SimMotionResponse(success=False, message=f"bad request: {err}")
-        try:
-            ok, message = self.runner.reach(fraction)
-        except (TimeoutError, RuntimeError, ValueError) as err:
-            ok, message = False, str(err)
-        if not ok:
-            rospy.logwarn("sim_node: motion REACH(%g) failed: %s", fraction, message)
-        return SimMotionResponse(success=ok, message=message)
-
-    def _srv_stop(self, req):
-        try:
-            self.runner.stop()
-        except (TimeoutError, RuntimeError) as err:
-            return TriggerResponse(success=False, message=str(err))
-        return TriggerResponse(success=True, message="stopped")
-
-    def _srv_hide(self, req):
-        try:
-            self.runner.hide_object()
-        except (RuntimeError, TimeoutError) as err:
-            return TriggerResponse(success=False, message=str(err))
-        return TriggerResponse(success=True, message="object hidden (reset_scene brings it back)")
-
-    def _srv_step(self, req):
-        try:
-            ok = self.runner.step(int(req.steps))
-            message = "" if ok else "timeout"
-        except ValueError as err:
-            ok, message = False, str(err)
-        return StepSimResponse(success=ok, message=message, sim_time=self.runner.sim_time,
-                               frames=self.runner.frames)
 
 
 def main():

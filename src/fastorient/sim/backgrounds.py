@@ -186,13 +186,24 @@ def _table_frame(bullet: BulletClient, name: str, table: Table) -> list[int]:
     return ids
 
 
+#: The room's walls: their planes (x0, x1, y0, y1 in m). Every camera is inside them, so the
+#: floor ends at their outer faces: what lies beyond a wall is never seen, but it would still be
+#: drawn into the renderer's shadow map on every frame (an 8 m floor: about 6 ms a frame with
+#: EGL on llvmpipe). The walls keep their length: their shading depends on it.
+ROOM = (-1.3, 2.3, -2.6, 1.8)
+WALL_HALF_THICKNESS = 0.02
+
+
 def _room(bullet: BulletClient, name: str, table: Table) -> list[int]:
     look = _LOOKS[name]
-    floor = _static_box(bullet, [4, 4, 0.01], [0.5, 0, -0.01], look.floor_rgba)
-    walls = [_static_box(bullet, [0.02, 3, 1.5], [2.3, 0, 1.5], look.wall_rgba, collide=False),
-             _static_box(bullet, [0.02, 3, 1.5], [-1.3, 0, 1.5], look.wall_rgba, collide=False),
-             _static_box(bullet, [2, 0.02, 1.5], [0.5, 1.8, 1.5], look.wall_rgba, collide=False),
-             _static_box(bullet, [2, 0.02, 1.5], [0.5, -2.6, 1.5], look.wall_rgba, collide=False)]
+    x0, x1, y0, y1 = ROOM
+    t = WALL_HALF_THICKNESS
+    floor = _static_box(bullet, [(x1 - x0) / 2 + t, (y1 - y0) / 2 + t, 0.01],
+                        [(x0 + x1) / 2, (y0 + y1) / 2, -0.01], look.floor_rgba)
+    walls = [_static_box(bullet, [t, 3, 1.5], [x1, 0, 1.5], look.wall_rgba, collide=False),
+             _static_box(bullet, [t, 3, 1.5], [x0, 0, 1.5], look.wall_rgba, collide=False),
+             _static_box(bullet, [2, t, 1.5], [0.5, y1, 1.5], look.wall_rgba, collide=False),
+             _static_box(bullet, [2, t, 1.5], [0.5, y0, 1.5], look.wall_rgba, collide=False)]
     return [floor] + walls
 
 

@@ -223,9 +223,8 @@ def apply_light_and_sensor(rgb: np.ndarray, variation: Variation, shadow: np.nda
         field = _light_field(*key)[r0:r1, c0:c1] * (1.0 - np.float32(variation.shadow_strength) * soft)
         np.multiply(rgb[r0:r1, c0:c1], field[..., None] * _channel_gains(variation.white_balance),
                     out=x[r0:r1, c0:c1], dtype=np.float32)
-    np.maximum(x, 0, out=x)                       # np.clip(x, 0, _LUT_STEPS - 1), faster
-    np.minimum(x, _LUT_STEPS - 1, out=x)
-    img = np.take(_response_lut(float(variation.gamma)), x.astype(np.int16))
+    # x >= 0; truncating to an index and clipping the index to the table is clipping x first
+    img = np.take(_response_lut(float(variation.gamma)), x.astype(np.intp), mode="clip")
     n = img.size
     start = int(np.random.default_rng([variation.noise_seed, int(frame_index)]).integers(_NOISE_BANK_SIZE - n))
     noise = np.multiply(_noise_bank()[start:start + n].reshape(img.shape), np.float32(variation.noise_sigma))

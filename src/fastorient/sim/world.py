@@ -69,8 +69,11 @@ from fastorient.vision.axial import wrap_axial
 
 LOG = logging.getLogger(__name__)
 RENDERERS = ("auto", "tiny", "egl")
-#: Largest change of any body coordinate or joint (m, rad) for which a render is reused.
-RENDER_TOLERANCE = 1e-5
+#: Largest change of any body coordinate or joint (m, rad) for which a render is reused: 50 um,
+#: or 5e-5 rad of a joint about 1 m from the camera, is about a tenth of a pixel at 25 cm. An arm
+#: holding still under velocity control sags by about 1e-4 rad/s, so it is drawn again about
+#: twice a second (at 1e-5 it was every other frame of ORIENT, for the same estimates).
+RENDER_TOLERANCE = 5e-5
 #: Where hide_object() puts the target: below the floor, far from the robot and the table.
 HIDDEN_POSITION = (5.0, 5.0, -20.0)
 
@@ -302,10 +305,10 @@ class SimWorld(ScriptedMotion):
 
     def _render(self, segmentation: bool) -> tuple[np.ndarray, np.ndarray | None]:
         # One render per scene state: the renderer is deterministic, so while nothing has moved
-        # by more than RENDER_TOLERANCE (10 um / 1e-5 rad: a fortieth of a pixel at 25 cm) since
-        # the last render -- the arm holding still for ORIENT's 15 frames -- that image is the
-        # frame (a render costs 30-130 ms, the signature ~0.1 ms). The segmentation buffer
-        # (about 20% more time with EGL) only when asked for, e.g. by ground_truth().
+        # by more than RENDER_TOLERANCE since the last render -- the arm holding still for
+        # ORIENT's 15 frames -- that image is the frame (a 640x480 render costs 25-50 ms of CPU,
+        # the signature ~0.1 ms). The segmentation buffer (about 20% more time with EGL) only
+        # when asked for, e.g. by ground_truth().
         self._require_scene()
         cache = self._frame_cache
         signature = None

@@ -158,7 +158,7 @@ def make_scene(cls: str, pool: str, seed: int, index: int) -> dict:
     length = float(np.clip(rng.uniform(0.3, 0.65) * view_w, 0.05, 0.25))
     yaw = rng.uniform(-math.pi, math.pi)
     light = _light(rng)
-    family, material, kinds, others = "textured", "colour", "any", []
+    family, material, kinds = "textured", "colour", "any"
     rule = None
     if cls == "gray_on_gray":
         family, material, kinds = "gray", _pick(rng, ["gray", "metallic"]), "tools"
