@@ -36,6 +36,20 @@ def test_the_scene_has_no_robot_and_the_true_mask_is_the_object(world):
     assert frame.depth[mask].mean() == pytest.approx(0.25 - 0.01, abs=0.02)
 
 
+def test_a_sphere_is_drawn_at_its_own_size_whatever_was_drawn_before(world):
+    """The renderer keeps the first shape made from a mesh file: the orange (3.7 cm) and the apple
+    (3.8 cm) must not share one, or the second comes out at the first one's size."""
+    def area(name):
+        world.build("white", name, OBJECT_XY, 0.0, 1)
+        pos, rot = top_view(world)
+        return int(world.object_mask(world.render(pos, rot, (0.0, 0.0, 1.0))).sum())
+
+    apple, orange, apple_again = area("apple"), area("orange"), area("apple")
+    assert apple == apple_again
+    # areas go with the radius squared: (3.7 / 3.8)^2 = 0.948
+    assert orange / apple == pytest.approx((0.037 / 0.038) ** 2, abs=0.015)
+
+
 def test_the_cast_shadow_falls_away_from_the_light(world):
     world.build("white", "orange", OBJECT_XY, 0.0, 1)
     pos, rot = top_view(world)

@@ -43,9 +43,10 @@ ACROSS_TOLERANCE_DEG = AFFECTED_DEG
 #: Fingertips beyond the grasp point (m), kept above the table on the reach in.
 FINGERTIP_BEYOND_TCP = 0.025
 LIFT = 0.10
-#: The reach in gives up once the arm has stood this long short of its end (s): the fingertips
-#: are on the table or pushing the object, and waiting longer changes nothing but the run time.
-REACH_STALL_S = 0.25
+#: The wrist turn and the reach in give up once the arm has stood this long short of their end
+#: (s): a finger jammed on the table, the fingertips on it or pushing the object. Waiting longer
+#: changes nothing but the run time.
+STALL_S = 0.25
 
 
 @dataclass(frozen=True)
@@ -87,7 +88,8 @@ def grasp_seed(object_name: str, background: str, approach: str, rep: int) -> in
 
 
 def _approach_with_frames(world, n_frames: int, speed: float = 0.15) -> list[np.ndarray]:
-    """Move 35 -> 20 cm along the approach, rendering ``n_frames`` evenly on the way."""
+    """Move 35 -> 20 cm along the approach, rendering ``n_frames`` evenly on the way, the last
+    at the end once the arm has settled (with the segmentation buffer that scores it)."""
     start = world.camera_pose()
     target = world.approach.camera_position(1.0)
     steps = max(n_frames, int(np.linalg.norm(target - start.position) / speed / TIME_STEP / 4))
@@ -100,11 +102,12 @@ def _approach_with_frames(world, n_frames: int, speed: float = 0.15) -> list[np.
             break
         world.robot.set_arm_target(q)
         world.step(4)
-        if i * n_frames >= due * steps:
+        if i * n_frames >= due * steps and due < n_frames:
             frames.append(world.camera_rgb())
             due += 1
     world._wait_arm(5.0)
-    while len(frames) < n_frames:          # an unreachable end: the rest from where it stopped
+    world.camera_segmentation()            # one render for the last frame and the true mask
+    while len(frames) < n_frames:          # (an unreachable end: the rest from where it stopped)
         frames.append(world.camera_rgb())
     return frames
 
@@ -126,7 +129,7 @@ def _reach_in(world, centre) -> bool:
     goal = np.asarray(centre, float).copy()
     goal[2] = max(goal[2], TABLE.top_z + FINGERTIP_BEYOND_TCP * abs(axis[2]) + 0.005)
     return world.move_camera_linear(goal - axis * ahead, speed=0.2, timeout=2.0,
-                                    stall_time=REACH_STALL_S)
+                                    stall_time=STALL_S)
 
 
 def _across_deg(world, round_object: bool) -> float:
@@ -171,7 +174,7 @@ def run_paper_method(world, chunk: GraspChunk, rep: int, detectors: dict) -> lis
                                is_round=bool(est.is_round),
                                limits=_limits(world))
             if cmd.move:
-                world.set_wrist_angle(cmd.target, timeout=3.0)
+                world.set_wrist_angle(cmd.target, timeout=3.0, stall_time=STALL_S)
             across = _across_deg(world, truth.round)
             possible = bool(est.found and not wrong and across >= 90.0 - ACROSS_TOLERANCE_DEG)
             reached = _reach_in(world, centre)

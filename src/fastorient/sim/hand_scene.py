@@ -43,15 +43,30 @@ class RenderedFrame:
     Attributes:
         rgb: HxWx3 uint8.
         seg: HxW int32 body ids.
-        depth: HxW float32 distance along the optical axis (m).
+        depth_buffer: HxW float32, the renderer's depth buffer (0 at ``near``, 1 at ``far``).
         position, rotation: the camera's pose (world).
+        near, far: the camera's clipping planes (m).
     """
 
     rgb: np.ndarray
     seg: np.ndarray
-    depth: np.ndarray
+    depth_buffer: np.ndarray
     position: np.ndarray
     rotation: np.ndarray
+    near: float
+    far: float
+
+    @property
+    def depth(self) -> np.ndarray:
+        """HxW float32 distance along the optical axis (m)."""
+        return self.depth_at(...)
+
+    def depth_at(self, *index) -> np.ndarray:
+        """The distance along the optical axis (m) at ``depth_buffer[index]`` (only those pixels
+        are converted: the whole frame's conversion costs more than a frame's scoring)."""
+        d = self.depth_buffer[index if len(index) != 1 else index[0]]
+        near, far = self.near, self.far
+        return (far * near / (far - (far - near) * d)).astype(np.float32)
 
 
 def is_gray(rgba) -> bool:
@@ -152,10 +167,10 @@ class HandWorld(SimWorld):
                 lightAmbientCoeff=0.55, lightDiffuseCoeff=0.5, lightSpecularCoeff=0.05)
         h, w = cam.height, cam.width
         rgb = np.asarray(rgba, np.uint8).reshape(h, w, 4)[:, :, :3].copy()
-        d = np.asarray(depth, np.float32).reshape(h, w)
-        z = cam.far * cam.near / (cam.far - (cam.far - cam.near) * d)
-        return RenderedFrame(rgb, np.asarray(seg, np.int32).reshape(h, w), z.astype(np.float32),
-                             np.asarray(position, float), np.asarray(rotation, float))
+        return RenderedFrame(rgb, np.asarray(seg, np.int32).reshape(h, w),
+                             np.asarray(depth, np.float32).reshape(h, w),
+                             np.asarray(position, float), np.asarray(rotation, float),
+                             float(cam.near), float(cam.far))
 
     def object_mask(self, frame: RenderedFrame | None = None) -> np.ndarray:
         """HxW bool: the object's pixels (of ``frame``; without one, SimWorld's own render)."""
@@ -202,7 +217,7 @@ class HandWorld(SimWorld):
             return mask.copy()
         v, u = np.nonzero(mask)
         k = self.camera.intrinsics()
-        z = frame.depth[v, u].astype(float)
+        z = frame.depth_at(v, u).astype(float)
         cam_pts = np.column_stack([(u - k[0, 2]) / k[0, 0] * z, (v - k[1, 2]) / k[1, 1] * z, z])
         world = frame.position + cam_pts @ frame.rotation.T
         origin, rot = self._object_frame()

@@ -270,9 +270,18 @@ def get_object(name: str) -> ObjectSpec:
     return OBJECTS[require_name("object", name, OBJECT_NAMES)]
 
 
-def sphere_mesh_file() -> str:
-    """A smooth unit UV sphere OBJ (PyBullet's own sphere visual is a coarse polyhedron)."""
-    path = cache_dir() / "sphere_v1.obj"
+def sphere_mesh_file(radius: float = 1.0) -> str:
+    """A smooth UV sphere OBJ of ``radius`` (m) (PyBullet's own sphere visual is a coarse polyhedron).
+
+    One file per radius, scaled in the file: the renderers keep the first graphics shape made
+    from a file name and draw every later body made from it at that first scale (an orange after
+    an apple came out at the apple's size), so a shared unit sphere with ``meshScale`` would make
+    a frame depend on what the process drew before.
+    """
+    r = float(radius)
+    if not (math.isfinite(r) and r > 0):
+        raise ValueError(f"sphere radius must be a positive number of metres, got {radius!r}")
+    path = cache_dir() / f"sphere_v2_r{r:.6f}.obj"
     if not path.exists():
         rows, cols = 24, 48
         lines = []
@@ -281,13 +290,13 @@ def sphere_mesh_file() -> str:
             for j in range(cols):
                 phi = 2 * math.pi * j / cols
                 x, y, z = math.sin(theta) * math.cos(phi), math.sin(theta) * math.sin(phi), math.cos(theta)
-                lines.append(f"v {x:.5f} {y:.5f} {z:.5f}\nvn {x:.5f} {y:.5f} {z:.5f}")
+                lines.append(f"v {r * x:.7f} {r * y:.7f} {r * z:.7f}\nvn {x:.5f} {y:.5f} {z:.5f}")
         for i in range(rows):
             for j in range(cols):
                 a, b = i * cols + j + 1, i * cols + (j + 1) % cols + 1
                 c, d = a + cols, b + cols
                 lines.append(f"f {a}//{a} {c}//{c} {d}//{d}\nf {a}//{a} {d}//{d} {b}//{b}")
-        tmp = path.with_name(f".sphere.{os.getpid()}.obj")
+        tmp = path.with_name(f".{path.stem}.{os.getpid()}.obj")
         tmp.write_text("\n".join(lines) + "\n")
         os.replace(tmp, path)
     return str(path)
@@ -304,10 +313,9 @@ def _shape_kwargs(parts: tuple[Part, ...], visual: bool = False) -> dict:
     kw = {"shapeTypes": [kinds[part.shape] for part in parts], "radii": radii,
           "halfExtents": halves, "lengths": lengths}
     if visual:
-        mesh = sphere_mesh_file()
-        kw["fileNames"] = [mesh if part.shape == "sphere" else "" for part in parts]
-        kw["meshScales"] = [[part.size[0]] * 3 if part.shape == "sphere" else [1, 1, 1]
-                            for part in parts]
+        kw["fileNames"] = [sphere_mesh_file(part.size[0]) if part.shape == "sphere" else ""
+                           for part in parts]
+        kw["meshScales"] = [[1, 1, 1] for _ in parts]
         kw["shapeTypes"] = [p.GEOM_MESH if part.shape == "sphere" else t
                             for part, t in zip(parts, kw["shapeTypes"])]
     return kw

@@ -26,6 +26,7 @@ _IK_SEEDS = (
 )
 _CLEARANCE = 0.07  # lowest elbow/wrist/tool frame above the table at the approach start (m)
 _STILL_SPEED = 0.02  # rad/s: every arm joint slower than this is an arm at rest
+_PROGRESS = 1e-3     # rad: what a stalled arm (see _wait_arm) no longer gains on its target
 
 
 class ScriptedMotion:
@@ -39,18 +40,22 @@ class ScriptedMotion:
     def _wait_arm(self, timeout: float, tol: float = 2e-3, stall_time: float | None = None) -> bool:
         """Step until the arm is at its target and still (True), or ``timeout`` s pass (False).
 
-        With ``stall_time``, also give up (False) once every joint has been still for that long
-        short of the target: the arm is blocked (fingertips on the table, pushing the object).
+        With ``stall_time``, also give up (False) once the arm, short of the target, has not come
+        :data:`_PROGRESS` closer to it for that long: it is blocked (fingertips on the table,
+        pushing the object), still or creeping.
         """
         stall_steps = math.inf if stall_time is None else max(1, int(round(stall_time / TIME_STEP)))
-        still = 0
+        best, since = math.inf, 0
         for _ in range(int(timeout / TIME_STEP)):
-            slow = np.max(np.abs(self.robot.arm_qd())) < _STILL_SPEED
-            if slow and np.max(np.abs(self.robot.arm_q() - self.robot.arm_target)) < tol:
+            err = float(np.max(np.abs(self.robot.arm_q() - self.robot.arm_target)))
+            if err < tol and np.max(np.abs(self.robot.arm_qd())) < _STILL_SPEED:
                 return True
-            still = still + 1 if slow else 0
-            if still >= stall_steps:
-                return False
+            if err < tol or err < best - _PROGRESS:
+                best, since = min(best, err), 0
+            else:
+                since += 1
+                if since >= stall_steps:
+                    return False
             self.step(1)
         return False
 
@@ -140,15 +145,19 @@ class ScriptedMotion:
         self._require_scene()
         return float(self.robot.arm_q()[5])
 
-    def set_wrist_angle(self, angle: float, wait: bool = True, timeout: float = 5.0) -> bool:
-        """Turn wrist_3 to ``angle`` (rad, clipped to its limits) at up to its velocity limit."""
+    def set_wrist_angle(self, angle: float, wait: bool = True, timeout: float = 5.0,
+                        stall_time: float | None = None) -> bool:
+        """Turn wrist_3 to ``angle`` (rad, clipped to its limits) at up to its velocity limit.
+
+        With ``wait``, False when it is not there within ``timeout`` s, or (``stall_time``) when
+        the arm stood still that long short of it (a finger jammed on the table)."""
         self._require_scene()
         if not math.isfinite(angle):
             raise ValueError(f"wrist angle must be finite, got {angle!r}")
         q = self.robot.arm_target.copy()
         q[5] = angle
         self.robot.set_arm_target(q)
-        return self._wait_arm(timeout) if wait else True
+        return self._wait_arm(timeout, stall_time=stall_time) if wait else True
 
     def open_gripper(self, wait: bool = True, timeout: float = 1.5) -> bool:
         """Open both fingers fully."""

@@ -195,6 +195,14 @@ def _response_lut(gamma: float) -> np.ndarray:
     return lut
 
 
+@lru_cache(maxsize=2)
+def _buffers(shape: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Work arrays of :func:`apply_light_and_sensor` for one image shape (float32 gains applied,
+    LUT index, response, noise); each call overwrites them and returns a new image."""
+    return (np.empty(shape, np.float32), np.empty(shape, np.intp), np.empty(shape, np.float32),
+            np.empty(shape, np.float32))
+
+
 def apply_light_and_sensor(rgb: np.ndarray, variation: Variation, shadow: np.ndarray | None = None,
                            frame_index: int = 0) -> np.ndarray:
     """The camera's image of a rendered frame under ``variation`` (HxWx3 uint8 -> uint8).
@@ -214,7 +222,8 @@ def apply_light_and_sensor(rgb: np.ndarray, variation: Variation, shadow: np.nda
     gx, gy = variation.gradient
     key = (h, w, float(gx), float(gy), float(variation.gain))
     gains = _light_gains(*key, tuple(float(v) for v in variation.white_balance))
-    x = np.multiply(rgb, gains, dtype=np.float32)
+    x, index, img, noise = _buffers(rgb.shape)   # reused: fresh 4 MB arrays cost page faults
+    np.multiply(rgb, gains, out=x, dtype=np.float32)
     if shadow is not None and shadow.any():
         rows, cols = np.nonzero(shadow)
         r0, r1 = max(rows.min() - 6, 0), min(rows.max() + 7, h)
@@ -224,10 +233,12 @@ def apply_light_and_sensor(rgb: np.ndarray, variation: Variation, shadow: np.nda
         np.multiply(rgb[r0:r1, c0:c1], field[..., None] * _channel_gains(variation.white_balance),
                     out=x[r0:r1, c0:c1], dtype=np.float32)
     # x >= 0; truncating to an index and clipping the index to the table is clipping x first
-    img = np.take(_response_lut(float(variation.gamma)), x.astype(np.intp), mode="clip")
+    index[...] = x
+    np.take(_response_lut(float(variation.gamma)), index, mode="clip", out=img)
     n = img.size
     start = int(np.random.default_rng([variation.noise_seed, int(frame_index)]).integers(_NOISE_BANK_SIZE - n))
-    noise = np.multiply(_noise_bank()[start:start + n].reshape(img.shape), np.float32(variation.noise_sigma))
+    np.multiply(_noise_bank()[start:start + n].reshape(img.shape), np.float32(variation.noise_sigma),
+                out=noise)
     img += noise
     img += np.float32(0.5)
     np.maximum(img, 0, out=img)

@@ -118,8 +118,7 @@ class Renderer:
             vis = b.createVisualShape(kind, radius=q["size"][0], length=q["size"][1], **kw)
         elif shape == "sphere":
             from fastorient.sim.objects import sphere_mesh_file
-            vis = b.createVisualShape(p.GEOM_MESH, fileName=sphere_mesh_file(),
-                                      meshScale=[q["size"][0]] * 3, **kw)
+            vis = b.createVisualShape(p.GEOM_MESH, fileName=sphere_mesh_file(q["size"][0]), **kw)
         else:
             centre = mesh_centre(q)  # the visual frame offset is in the body frame, before orn
             vis = b.createVisualShape(p.GEOM_MESH, fileName=str(source_path("pybullet_data:" + q["file"])),
