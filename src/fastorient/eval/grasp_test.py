@@ -43,6 +43,9 @@ ACROSS_TOLERANCE_DEG = AFFECTED_DEG
 #: Fingertips beyond the grasp point (m), kept above the table on the reach in.
 FINGERTIP_BEYOND_TCP = 0.025
 LIFT = 0.10
+#: Repetitions per task: a grasp builds its scene again each repetition, so small tasks cost
+#: nothing and keep both workers busy to the end of a run.
+CHUNK_REPS = 5
 #: The wrist turn and the reach in give up once the arm has stood this long short of their end
 #: (s): a finger jammed on the table, the fingertips on it or pushing the object. Waiting longer
 #: changes nothing but the run time.
@@ -71,14 +74,17 @@ class GraspChunk:
 def grasp_chunks(reps=range(10), objects=PAPER_SIM_OBJECTS, backgrounds=GRASP_BACKGROUNDS,
                  approaches=GRASP_APPROACHES, variants=GRASP_VARIANTS,
                  full_modes=("improved",)) -> list[GraspChunk]:
-    """Every cell of the grid for each variant (the full pipeline in ``full_modes``)."""
+    """Every cell of the grid for each variant (the full pipeline in ``full_modes``), in tasks of
+    at most :data:`CHUNK_REPS` repetitions."""
+    reps = tuple(reps)
     out = []
     for variant in variants:
         modes = ("paper", "improved") if variant == "paper_method" else tuple(full_modes)
         for o in objects:
             for b in backgrounds:
                 for a in approaches:
-                    out.append(GraspChunk(variant, o, b, a, tuple(reps), modes))
+                    for i in range(0, len(reps), CHUNK_REPS):
+                        out.append(GraspChunk(variant, o, b, a, reps[i:i + CHUNK_REPS], modes))
     return out
 
 

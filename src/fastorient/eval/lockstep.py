@@ -64,6 +64,7 @@ class LockstepRobot:
         k, w, h = world.camera_intrinsics()
         self.intrinsics = Intrinsics.from_k(k, w, h)
         self._base = base_pose()
+        self._pose = None             # (world.steps, position, rotation) of the last camera_pose
         self._frame_seq = 0
         self._next_frame = -math.inf
         self._gripper_seq = None      # (driver goal id, supervisor seq) of the running gripper goal
@@ -73,9 +74,12 @@ class LockstepRobot:
     # ------------------------------------------------------------ state
     def camera_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """The camera's world pose as tf gives it: world -> base_link -> (URDF chain) -> optical frame."""
-        pos, rot = self.chain.fk(self.world.robot.arm_q())
-        bp, br = self._base
-        return bp + br @ pos, br @ rot
+        steps = self.world.steps
+        if self._pose is None or self._pose[0] != steps:   # observe and execute share a tick
+            pos, rot = self.chain.fk(self.world.robot.arm_q())
+            bp, br = self._base
+            self._pose = (steps, bp + br @ pos, br @ rot)
+        return self._pose[1].copy(), self._pose[2].copy()
 
     def _gripper_result(self):
         if self._gripper_seq is None:

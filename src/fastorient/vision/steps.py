@@ -158,7 +158,11 @@ def remove_small_areas(mask: np.ndarray, min_area: int) -> np.ndarray:
     n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
     keep = np.where(stats[:, cv2.CC_STAT_AREA] >= min_area, 255, 0).astype(np.uint8)
     keep[0] = 0
-    return keep[labels]
+    if keep[1:].all():                      # nothing to remove (the usual case)
+        return cv2.compare(mask, 0, cv2.CMP_GT)
+    if n <= 256:                            # a byte per label: one table lookup
+        return cv2.LUT(labels.astype(np.uint8), np.pad(keep, (0, 256 - n)))
+    return np.take(keep, labels)
 
 
 def fill_holes(mask: np.ndarray) -> np.ndarray:
