@@ -123,6 +123,14 @@ def _sdf(part: Part, q: np.ndarray) -> np.ndarray:
 class HandWorld(SimWorld):
     """A SimWorld that also builds robot-free scenes for the hand-held camera (see module)."""
 
+    #: The evaluation reuses a render while nothing has moved by more than 50 um or 5e-5 rad
+    #: (about a tenth of a pixel at 25 cm). An arm holding still under velocity control sags by
+    #: about 1e-4 rad/s: at the live simulation's 1e-5 it is drawn again on every other frame of
+    #: ORIENT, here about twice a second. On 45 full-pipeline grasps this saved a fifth of the
+    #: renders, with the same outcomes. The live sim_node keeps 1e-5: a camera streaming at
+    #: 30 Hz repeats a held frame many times, and the supervisor counts lost frames.
+    render_tolerance: float = 5e-5
+
     def build(self, background: str, object_name: str, xy, yaw: float, clutter_seed: int) -> None:
         """Lay out ``background`` (its clutter from ``clutter_seed``) and the object, no robot."""
         spec = get_object(object_name)

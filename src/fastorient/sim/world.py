@@ -69,11 +69,10 @@ from fastorient.vision.axial import wrap_axial
 
 LOG = logging.getLogger(__name__)
 RENDERERS = ("auto", "tiny", "egl")
-#: Largest change of any body coordinate or joint (m, rad) for which a render is reused: 50 um,
-#: or 5e-5 rad of a joint about 1 m from the camera, is about a tenth of a pixel at 25 cm. An arm
-#: holding still under velocity control sags by about 1e-4 rad/s, so it is drawn again about
-#: twice a second (at 1e-5 it was every other frame of ORIENT, for the same estimates).
-RENDER_TOLERANCE = 5e-5
+#: Largest change of any body coordinate or joint (m, rad) for which a render is reused (10 um or
+#: 1e-5 rad: a fortieth of a pixel at 25 cm). The evaluation's world reuses more
+#: (:attr:`fastorient.sim.hand_scene.HandWorld.render_tolerance`).
+RENDER_TOLERANCE = 1e-5
 #: Where hide_object() puts the target: below the floor, far from the robot and the table.
 HIDDEN_POSITION = (5.0, 5.0, -20.0)
 
@@ -98,6 +97,9 @@ class SimWorld(ScriptedMotion):
         height: wrist image height (px).
         diagonal_fov_deg: wrist camera diagonal field of view (deg).
     """
+
+    #: See :data:`RENDER_TOLERANCE`.
+    render_tolerance: float = RENDER_TOLERANCE
 
     def __init__(self, gui: bool = False, renderer: str = "auto", width: int = 640,
                  height: int = 480, diagonal_fov_deg: float = 75.0):
@@ -305,7 +307,7 @@ class SimWorld(ScriptedMotion):
 
     def _render(self, segmentation: bool) -> tuple[np.ndarray, np.ndarray | None]:
         # One render per scene state: the renderer is deterministic, so while nothing has moved
-        # by more than RENDER_TOLERANCE since the last render -- the arm holding still for
+        # by more than render_tolerance since the last render -- the arm holding still for
         # ORIENT's 15 frames -- that image is the frame (a 640x480 render costs 25-50 ms of CPU,
         # the signature ~0.1 ms). The segmentation buffer (about 20% more time with EGL) only
         # when asked for, e.g. by ground_truth().
@@ -316,7 +318,7 @@ class SimWorld(ScriptedMotion):
         if fresh and cache[0] != self.steps:
             signature = self._state_signature()
             fresh = signature.shape == cache[3].shape and \
-                float(np.max(np.abs(signature - cache[3]))) <= RENDER_TOLERANCE
+                float(np.max(np.abs(signature - cache[3]))) <= self.render_tolerance
         if not fresh:
             pose = self.camera_pose()
             rgb, seg = self.camera.render(pose.position, pose.rotation, segmentation=segmentation)
