@@ -124,6 +124,23 @@ def test_scripted_approach(world):
     assert world.ground_truth().distance == pytest.approx(0.20, abs=0.01)
 
 
+def test_a_jammed_wrist_turn_gives_up_once_it_stalls(world):
+    """From the lateral approach's end, turning the wrist 90 deg jams a finger on the table:
+    without stall_time the turn waits out its timeout; with it, it gives up soon after it stops."""
+    def turn(**kw):
+        world.reset("banana", "beige", "lateral", seed=0)
+        world.move_along_approach(1.0)
+        t0 = world.sim_time
+        ok = world.set_wrist_angle(world.wrist_angle() + math.radians(90), timeout=3.0, **kw)
+        return ok, world.sim_time - t0
+
+    ok, waited = turn()
+    ok_stall, stalled = turn(stall_time=0.25)
+    assert not ok and not ok_stall
+    assert waited == pytest.approx(3.0, abs=0.01)
+    assert stalled < 1.5
+
+
 def test_object_pose_and_hide_object(world):
     world.reset("banana", "beige", "top", yaw=0.4, seed=0)
     pos, quat = world.object_pose()

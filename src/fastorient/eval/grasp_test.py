@@ -46,9 +46,9 @@ LIFT = 0.10
 #: Repetitions per task: a grasp builds its scene again each repetition, so small tasks cost
 #: nothing and keep both workers busy to the end of a run.
 CHUNK_REPS = 5
-#: The wrist turn and the reach in give up once the arm has stood this long short of their end
-#: (s): a finger jammed on the table, the fingertips on it or pushing the object. Waiting longer
-#: changes nothing but the run time.
+#: The wrist turn and the reach in give up once the arm, short of its end, has come no closer for
+#: this long (s): a finger jammed on the table, the fingertips on it or pushing the object.
+#: Waiting longer changes nothing but the run time.
 STALL_S = 0.25
 
 

@@ -104,7 +104,8 @@ class ScriptedMotion:
         """Move the camera in a straight line to ``position`` (keeping or slerping to ``rotation``).
 
         Returns False (and holds where it is) when a waypoint is out of reach or time runs out,
-        or, with ``stall_time`` (s), when the arm stopped short of the end that long (blocked).
+        or, with ``stall_time`` (s), when the arm has come no closer to the end for that long
+        (blocked; see :meth:`_wait_arm`).
         """
         self._require_scene()
         start = self.camera_pose()
@@ -150,7 +151,7 @@ class ScriptedMotion:
         """Turn wrist_3 to ``angle`` (rad, clipped to its limits) at up to its velocity limit.
 
         With ``wait``, False when it is not there within ``timeout`` s, or (``stall_time``) when
-        the arm stood still that long short of it (a finger jammed on the table)."""
+        the arm has come no closer to it for that long (a finger jammed on the table)."""
         self._require_scene()
         if not math.isfinite(angle):
             raise ValueError(f"wrist angle must be finite, got {angle!r}")
