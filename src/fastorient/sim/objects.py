@@ -273,10 +273,10 @@ def get_object(name: str) -> ObjectSpec:
 def sphere_mesh_file(radius: float = 1.0) -> str:
     """A smooth UV sphere OBJ of ``radius`` (m) (PyBullet's own sphere visual is a coarse polyhedron).
 
-    One file per radius, scaled in the file: the renderers keep the first graphics shape made
-    from a file name and draw every later body made from it at that first scale (an orange after
-    an apple came out at the apple's size), so a shared unit sphere with ``meshScale`` would make
-    a frame depend on what the process drew before.
+    One file per radius, scaled in the file: the EGL renderer keeps the first graphics shape made
+    from a file name and draws every later body made from it at that first scale (an orange
+    after an apple came out at the apple's size; TinyRenderer keeps each scale), so a shared
+    unit sphere with ``meshScale`` would make a frame depend on what the process drew before.
     """
     r = float(radius)
     if not (math.isfinite(r) and r > 0):
