@@ -84,18 +84,19 @@ class EvaluationServices:
         return SimMotionResponse(success=ok, message=message)
 
     def _srv_stop(self, req):
-        try:
-            self.runner.stop()
-        except (TimeoutError, RuntimeError) as err:
-            return TriggerResponse(success=False, message=str(err))
-        return TriggerResponse(success=True, message="stopped")
+        return self._trigger(self.runner.stop, "stopped")
 
     def _srv_hide(self, req):
+        return self._trigger(self.runner.hide_object, "object hidden (reset_scene brings it back)")
+
+    @staticmethod
+    def _trigger(call, done: str) -> TriggerResponse:
+        """A Trigger service's answer: ``done`` when ``call()`` worked, else why it did not."""
         try:
-            self.runner.hide_object()
+            call()
         except (RuntimeError, TimeoutError) as err:
             return TriggerResponse(success=False, message=str(err))
-        return TriggerResponse(success=True, message="object hidden (reset_scene brings it back)")
+        return TriggerResponse(success=True, message=done)
 
     def _srv_step(self, req):
         try:
