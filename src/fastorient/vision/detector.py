@@ -227,7 +227,8 @@ class FastOrient:
                 full_mask, bbox = self._contour_mask(target.contour, scale, (height, width))
         if target is None:
             return Detection(found=False, mask=np.zeros((height, width), bool))
-        area = int(cv2.countNonZero(full_mask))
+        bx, by, bw, bh = bbox  # the box holds every pixel of the mask
+        area = int(cv2.countNonZero(full_mask[by:by + bh, bx:bx + bw]))
         if area == 0:
             return Detection(found=False, mask=np.zeros((height, width), bool))
         elongation = target.elongation

@@ -42,13 +42,28 @@ def _classes(rgb: np.ndarray, m: BackgroundModel) -> np.ndarray:
                                   float(_quantised(128.0 + m.low[2], False))),
                          (255.0, float(_quantised(128.0 + m.high[1], True)),
                           float(_quantised(128.0 + m.high[2], True))))
-    v = np.arange(256)
     low, high = _quantised(m.low[0] / 2.0, False), _quantised(m.high[0] / 2.0, True)
     t_low, t_high = _quantised(m.texture_low / 2.0, False), _quantised(m.texture_high / 2.0, True)
     shade_high = _quantised(m.texture_low / 2.0, True)
-    lut = (np.where((v >= low) & (v <= high), _BAND, 0) | np.where((v >= t_low) & (v <= t_high), _TEXTURE, 0)
-           | np.where((v >= low) & (v <= shade_high), _SHADE, 0)).astype(np.uint8)
+    lut = np.zeros(256, np.uint8)
+    lut[low:high + 1] |= _BAND
+    lut[t_low:t_high + 1] |= _TEXTURE
+    lut[low:shade_high + 1] |= _SHADE
     return cv2.bitwise_and(cv2.LUT(cv2.extractChannel(coords, 0), lut), chroma)
+
+
+def darker_table(rgb: np.ndarray, models: Sequence[BackgroundModel], ratio: float) -> np.ndarray:
+    """Pixels in a background model's band (its chromaticity, shadows included) and darker
+    than ``ratio`` times its brightness: the table in shade (uint8 0/255)."""
+    out = None
+    for m in models:
+        band = cv2.compare(cv2.bitwise_and(_classes(rgb, m), _BAND), 0, cv2.CMP_GT)
+        # brightness along the model's colour, halved to fit 0..255 as in _classes
+        bright = cv2.transform(rgb, (m.frame[:1] / 2.0).astype(np.float32))
+        darker = cv2.compare(bright, ratio * float(m.frame[0] @ m.colour) / 2.0, cv2.CMP_LT)
+        shade = cv2.bitwise_and(band, darker)
+        out = shade if out is None else cv2.bitwise_or(out, shade)
+    return out
 
 
 #: The centre patch that :func:`drop_target_colours` looks at: this fraction of the shorter side
@@ -218,31 +233,60 @@ EDGE_PERCENTILE = 95.0
 EDGE_MIN = 6.0
 
 
-def edge_mask(rgb: np.ndarray, border_fraction: float, close_kernel: int,
-              open_kernel: int) -> np.ndarray:
-    """Regions enclosed by outlines sharper than the table's texture (uint8 0/255).
+def edge_gradient(rgb: np.ndarray, border_fraction: float,
+                  smooth: bool = True) -> Tuple[np.ndarray, float]:
+    """The edge cue's gradient image and its threshold: ``(gradient, threshold)``.
 
-    The gray level (3x3 box-smoothed), its 3x3 morphological gradient, a threshold set by the
-    border's own gradients, a closing of ``close_kernel`` to join the outline's gaps, holes
-    filled, and an opening of ``open_kernel`` that removes the lines which enclose nothing (wood
-    grain, veins, cables).
-
-    Args:
-        rgb: HxWx3 uint8 (the working-scale image).
-        border_fraction: width of the border band, as a fraction of the shorter side.
-        close_kernel, open_kernel: elliptical kernel diameters, pixels (0 skips).
-
-    Returns:
-        The mask; all zero when the table's texture is as sharp as any outline.
+    The gray level (3x3 box-smoothed unless not ``smooth``), its 3x3 morphological gradient
+    (uint8), and the threshold set by the border's own gradients (:data:`EDGE_FACTOR` times
+    their :data:`EDGE_PERCENTILE`, at least :data:`EDGE_MIN`).
     """
-    gray = cv2.blur(cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY), (3, 3))
-    grad = cv2.morphologyEx(gray, cv2.MORPH_GRADIENT, np.ones((3, 3), np.uint8))
+    gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+    if smooth:
+        gray = cv2.blur(gray, (3, 3))
+    grad = cv2.morphologyEx(gray, cv2.MORPH_GRADIENT, _SQUARE)
     h, w = grad.shape
     b = max(2, int(round(border_fraction * min(h, w))))
     border = np.concatenate([grad[1:b, 1:-1].ravel(), grad[h - b:-1, 1:-1].ravel(),
                              grad[b:h - b, 1:b].ravel(), grad[b:h - b, w - b:-1].ravel()])
-    level = float(np.percentile(border, EDGE_PERCENTILE)) if border.size else 0.0
-    threshold = max(EDGE_MIN, EDGE_FACTOR * level)
+    return grad, max(EDGE_MIN, EDGE_FACTOR * _percentile(border, EDGE_PERCENTILE))
+
+
+_SQUARE = np.ones((3, 3), np.uint8)
+#: Up to this many values a partition finds a percentile fastest; beyond, a histogram (a
+#: partition of a large border's many equal values is slow).
+_PARTITION_MAX = 4096
+
+
+def _percentile(values: np.ndarray, q: float) -> float:
+    """``np.percentile(values, q)`` (linear) of uint8 ``values``, from the two order statistics
+    around the rank (a partition, or the cumulative counts of a histogram); 0 for none."""
+    n = values.size
+    if n == 0:
+        return 0.0
+    at = q / 100.0 * (n - 1)
+    lo = int(math.floor(at))
+    if n <= _PARTITION_MAX:
+        part = np.partition(values, lo)
+        v_lo = float(part[lo])
+        v_hi = float(part[lo + 1:].min()) if lo + 1 < n else v_lo
+    else:
+        cum = np.cumsum(np.bincount(values, minlength=256))
+        v_lo, v_hi = (float(v) for v in np.searchsorted(cum, [lo, min(lo + 1, n - 1)], side="right"))
+    return v_lo + (v_hi - v_lo) * (at - lo)
+
+
+def enclosed(grad: np.ndarray, threshold: float, close_kernel: int, open_kernel: int) -> np.ndarray:
+    """The regions that edges above ``threshold`` enclose (uint8 0/255).
+
+    The edges (``grad > threshold``), a closing of ``close_kernel`` to join the outline's gaps,
+    holes filled, and an opening of ``open_kernel`` that removes the lines which enclose
+    nothing (wood grain, veins, cables).
+
+    Args:
+        grad, threshold: from :func:`edge_gradient`.
+        close_kernel, open_kernel: elliptical kernel diameters, pixels (0 skips).
+    """
     _, edges = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
     if close_kernel:
         edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, _ellipse(close_kernel))
@@ -252,3 +296,21 @@ def edge_mask(rgb: np.ndarray, border_fraction: float, close_kernel: int,
     if open_kernel:
         filled = cv2.morphologyEx(filled, cv2.MORPH_OPEN, _ellipse(open_kernel))
     return filled
+
+
+def edge_mask(rgb: np.ndarray, border_fraction: float, close_kernel: int,
+              open_kernel: int) -> np.ndarray:
+    """Regions enclosed by outlines sharper than the table's texture (uint8 0/255).
+
+    :func:`edge_gradient` then :func:`enclosed` over the whole image.
+
+    Args:
+        rgb: HxWx3 uint8 (the working-scale image).
+        border_fraction: width of the border band, as a fraction of the shorter side.
+        close_kernel, open_kernel: elliptical kernel diameters, pixels (0 skips).
+
+    Returns:
+        The mask; all zero when the table's texture is as sharp as any outline.
+    """
+    grad, threshold = edge_gradient(rgb, border_fraction)
+    return enclosed(grad, threshold, close_kernel, open_kernel)

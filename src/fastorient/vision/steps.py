@@ -336,6 +336,15 @@ def contour_regions(mask: np.ndarray, min_area: float = 0, max_area: Optional[fl
     return found
 
 
+def contour_roi(region: Region) -> np.ndarray:
+    """The filled contour of ``region`` over its bounding box (uint8 0/255)."""
+    x, y, w, h = region.bbox
+    roi = np.zeros((h, w), np.uint8)
+    cv2.drawContours(roi, [region.contour - np.array([x, y], dtype=region.contour.dtype)], -1, 255,
+                     thickness=cv2.FILLED)
+    return roi
+
+
 def select_target(candidates: Sequence[Region], image_size: Tuple[int, int]) -> Optional[Region]:
     """The region whose centroid is closest to the image centre.
 

@@ -16,23 +16,15 @@ import numpy as np
 from fastorient.vision import evidence, steps
 from fastorient.vision.evidence import stands_out
 from fastorient.vision.foreground import drop_target_colours, edge_mask
+from fastorient.vision.outline import complete_by_outline
 from fastorient.vision.params import Params
 from fastorient.vision.parts import split_touching
-
-
-def contour_roi(region: steps.Region) -> np.ndarray:
-    """The filled contour of ``region`` over its bounding box (uint8 0/255, working scale)."""
-    x, y, w, h = region.bbox
-    roi = np.zeros((h, w), np.uint8)
-    cv2.drawContours(roi, [region.contour - np.array([x, y], dtype=region.contour.dtype)], -1, 255,
-                     thickness=cv2.FILLED)
-    return roi
 
 
 def contour_in(region: steps.Region, search: np.ndarray) -> bool:
     """Whether the filled contour of ``region`` has a pixel in ``search`` (working scale)."""
     x, y, w, h = region.bbox
-    return cv2.countNonZero(cv2.bitwise_and(contour_roi(region), search[y:y + h, x:x + w])) > 0
+    return cv2.countNonZero(cv2.bitwise_and(steps.contour_roi(region), search[y:y + h, x:x + w])) > 0
 
 
 def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.ndarray,
@@ -49,6 +41,10 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
        colour stays the table's when the first cue found an object away from the centre);
     3. the edge cue (gray on gray);
     4. the colour mask's target, wherever it is.
+
+    A target of a colour cue is then completed by the outline around it
+    (:func:`~fastorient.vision.outline.complete_by_outline`: a banded or two-tone object whose
+    other parts are in the table's colours), unless what the outline adds is its cast shadow.
     """
     p = params
     n_pixels = mask.shape[0] * mask.shape[1]
@@ -77,10 +73,14 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
         target, found = nearest(edge_mask(work, p.border_fraction, close, close + 2),
                                 p.max_area_fraction)
         candidates = found if target is not None else candidates
+        if target is not None:
+            return split_touching(work, target, min_area, size, close), candidates
     if target is None:
         target = first
     if target is None:
         return None, candidates
+    target = complete_by_outline(work, target, p.border_fraction, close,
+                                 p.pixels(p.max_area_fraction, n_pixels), models)
     return split_touching(work, target, min_area, size, close), candidates
 
 
@@ -115,7 +115,7 @@ EVIDENCE_SCALE = 0.5
 def stands_out_at(work: np.ndarray, region: steps.Region, rgb: np.ndarray, scale: float) -> bool:
     """:func:`~fastorient.vision.evidence.stands_out` for a region of ``work``, judged at
     :data:`EVIDENCE_SCALE` of the input frame ``rgb`` when ``work`` is smaller."""
-    inside = contour_roi(region)
+    inside = steps.contour_roi(region)
     if scale >= EVIDENCE_SCALE - 1e-9:
         return stands_out(work, inside, region.bbox)
     if evidence.clearly_stands_out(work, inside, region.bbox):
