@@ -10,10 +10,10 @@ import math
 import cv2
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import assume, given, settings, strategies as st
 
 from fastorient import FastOrient
-from fastorient.vision import foreground, outline, steps, target
+from fastorient.vision import background, foreground, outline, steps, target
 from fastorient.vision.axial import axial_difference
 from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
 
@@ -116,3 +116,18 @@ def test_the_edge_threshold_percentile_is_numpys(pattern, n, q):
     v = np.resize(np.array(pattern, np.uint8), n)
     expected = float(np.percentile(v, q)) if v.size else 0.0
     assert foreground._percentile(v, q) == pytest.approx(expected, abs=1e-9)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(5, 60), st.integers(5, 60), st.integers(1, 4), st.integers(0, 1))
+def test_the_band_index_holds_each_border_pixel_once(h, w, b, edge):
+    # the border band (the background samples', edge 0; the edge threshold's, edge 1): every
+    # pixel less than b from the image's edge and at least `edge` from it, once
+    b = max(b, edge + 1)
+    assume(2 * b <= min(h, w))  # the band's domain (the strips would overlap)
+    index = background.band_index(h, w, b, edge)
+    rows, cols = np.divmod(np.arange(h * w), w)
+    depth = np.minimum(np.minimum(rows, h - 1 - rows), np.minimum(cols, w - 1 - cols))
+    expected = np.flatnonzero((depth >= edge) & (depth < b))
+    assert index.size == np.unique(index).size
+    assert np.array_equal(np.sort(index), expected)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import List, Tuple
 
 import cv2
@@ -34,6 +35,20 @@ class BackgroundModel:
                                # border_percentile's two ends): shading, texture
 
 
+@lru_cache(maxsize=16)
+def band_index(h: int, w: int, b: int, edge: int = 0) -> np.ndarray:
+    """Flat (row-major) indices of the band ``b`` pixels wide around an ``h`` x ``w`` image,
+    without its outermost ``edge`` rows and columns: the top rows, the bottom rows, then the
+    left and right strips between them (read-only; one array per size, reused), for
+    ``2 * b <= min(h, w)``."""
+    grid = np.arange(h * w).reshape(h, w)
+    e = edge
+    index = np.concatenate([grid[e:b, e:w - e].ravel(), grid[h - b:h - e, e:w - e].ravel(),
+                            grid[b:h - b, e:b].ravel(), grid[b:h - b, w - b:w - e].ravel()])
+    index.flags.writeable = False
+    return index
+
+
 def border_samples(rgb: np.ndarray, fraction: float, max_samples: int = 300) -> np.ndarray:
     """RGB samples (float32, Nx3) from a band around the image border.
 
@@ -41,12 +56,9 @@ def border_samples(rgb: np.ndarray, fraction: float, max_samples: int = 300) -> 
     the result is deterministic.
     """
     h, w = rgb.shape[:2]
-    b = max(1, int(round(fraction * min(h, w))))
-    parts = [rgb[:b].reshape(-1, 3), rgb[h - b:].reshape(-1, 3),
-             rgb[b:h - b, :b].reshape(-1, 3), rgb[b:h - b, w - b:].reshape(-1, 3)]
-    band = np.concatenate(parts, axis=0)
-    stride = max(1, band.shape[0] // max_samples)
-    return band[::stride].astype(np.float32)
+    index = band_index(h, w, max(1, int(round(fraction * min(h, w)))))
+    stride = max(1, index.size // max_samples)
+    return rgb.reshape(-1, 3)[index[::stride]].astype(np.float32)
 
 
 def _kmeans(samples: np.ndarray, k: int, iterations: int = 10) -> Tuple[np.ndarray, np.ndarray]:

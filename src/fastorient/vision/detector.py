@@ -18,7 +18,8 @@ Improved mode (default), at a third of the resolution (orientation is scale inva
     border background model -> pixels off the background (shadow/highlight tolerant; gray
     parts kept, cast shadows left out) -> open, close -> outer contours (= holes filled) within
     [min, max] area -> the nearest to the centre, of three, that stands out (else: without the
-    border colours of a target reaching the border; else: the edge cue) -> touching objects
+    border colours of a target reaching the border; else: the edge cue) -> a colour target
+    completed by the outline around it (:mod:`fastorient.vision.outline`) -> touching objects
     split -> its second moments -> axial median -> perpendicular; ``is_round`` flag
 
 In improved mode the opening runs before the hole filling, so that thin lines (tile grout, wood

@@ -10,7 +10,7 @@ from typing import List, Sequence, Tuple
 import cv2
 import numpy as np
 
-from fastorient.vision.background import BackgroundModel
+from fastorient.vision.background import BackgroundModel, band_index
 
 
 def _ellipse(diameter: int) -> np.ndarray:
@@ -246,9 +246,8 @@ def edge_gradient(rgb: np.ndarray, border_fraction: float,
         gray = cv2.blur(gray, (3, 3))
     grad = cv2.morphologyEx(gray, cv2.MORPH_GRADIENT, _SQUARE)
     h, w = grad.shape
-    b = max(2, int(round(border_fraction * min(h, w))))
-    border = np.concatenate([grad[1:b, 1:-1].ravel(), grad[h - b:-1, 1:-1].ravel(),
-                             grad[b:h - b, 1:b].ravel(), grad[b:h - b, w - b:-1].ravel()])
+    # the border band without the outermost pixels, where the 3x3 gradient sees the image's edge
+    border = grad.reshape(-1)[band_index(h, w, max(2, int(round(border_fraction * min(h, w)))), 1)]
     return grad, max(EDGE_MIN, EDGE_FACTOR * _percentile(border, EDGE_PERCENTILE))
 
 
