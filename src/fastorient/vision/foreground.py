@@ -275,33 +275,13 @@ def _percentile(values: np.ndarray, q: float) -> float:
     return v_lo + (v_hi - v_lo) * (at - lo)
 
 
-def enclosed(grad: np.ndarray, threshold: float, close_kernel: int, open_kernel: int) -> np.ndarray:
-    """The regions that edges above ``threshold`` enclose (uint8 0/255).
-
-    The edges (``grad > threshold``), a closing of ``close_kernel`` to join the outline's gaps,
-    holes filled, and an opening of ``open_kernel`` that removes the lines which enclose
-    nothing (wood grain, veins, cables).
-
-    Args:
-        grad, threshold: from :func:`edge_gradient`.
-        close_kernel, open_kernel: elliptical kernel diameters, pixels (0 skips).
-    """
-    _, edges = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
-    if close_kernel:
-        edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, _ellipse(close_kernel))
-    padded = cv2.copyMakeBorder(edges, 1, 1, 1, 1, cv2.BORDER_CONSTANT, value=0)
-    cv2.floodFill(padded, None, (0, 0), 128, flags=4)
-    filled = cv2.compare(padded[1:-1, 1:-1], 128, cv2.CMP_NE)
-    if open_kernel:
-        filled = cv2.morphologyEx(filled, cv2.MORPH_OPEN, _ellipse(open_kernel))
-    return filled
-
-
 def edge_mask(rgb: np.ndarray, border_fraction: float, close_kernel: int,
               open_kernel: int) -> np.ndarray:
     """Regions enclosed by outlines sharper than the table's texture (uint8 0/255).
 
-    :func:`edge_gradient` then :func:`enclosed` over the whole image.
+    The edges of :func:`edge_gradient` above its threshold, a closing of ``close_kernel`` to
+    join the outline's gaps, holes filled, and an opening of ``open_kernel`` that removes the
+    lines which enclose nothing (wood grain, veins, cables).
 
     Args:
         rgb: HxWx3 uint8 (the working-scale image).
@@ -312,4 +292,12 @@ def edge_mask(rgb: np.ndarray, border_fraction: float, close_kernel: int,
         The mask; all zero when the table's texture is as sharp as any outline.
     """
     grad, threshold = edge_gradient(rgb, border_fraction)
-    return enclosed(grad, threshold, close_kernel, open_kernel)
+    _, edges = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
+    if close_kernel:
+        edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, _ellipse(close_kernel))
+    padded = cv2.copyMakeBorder(edges, 1, 1, 1, 1, cv2.BORDER_CONSTANT, value=0)
+    cv2.floodFill(padded, None, (0, 0), 128, flags=4)
+    filled = cv2.compare(padded[1:-1, 1:-1], 128, cv2.CMP_NE)
+    if open_kernel:
+        filled = cv2.morphologyEx(filled, cv2.MORPH_OPEN, _ellipse(open_kernel))
+    return filled
