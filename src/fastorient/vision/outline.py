@@ -107,7 +107,7 @@ def _may_grow(work: np.ndarray, box, n_inside: int, border_fraction: float) -> b
     encloses ``box`` and :data:`COARSE_GROWTH` times ``n_inside`` pixels of the full look, less
     :data:`COARSE_INSET` coarse pixels along its length."""
     height, width = work.shape[0] // 2, work.shape[1] // 2
-    # (an even crop: OpenCV halves it by 2x2 means, five times faster than resampling)
+    # (an even crop: OpenCV halves it by 2x2 means, several times faster than resampling)
     small = cv2.resize(work[:2 * height, :2 * width], (width, height), interpolation=cv2.INTER_AREA)
     grad, threshold = edge_gradient(small, border_fraction, smooth=False)
     _, edges = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
