@@ -77,6 +77,7 @@ grasp_supervisor:
   # stale_timeout: 2.0       # [s] no fresh frame for this long: abort
   # target_max_range: 0.45   # [m] targets only where a pixel's ray meets the table this close
   # refine_frames: 5         # the second look from above after a tilted view
+  # centre_before_turn: true # an object that would cross the border as the wrist turns is centred first
   # wrist_margin: 0.2        # [rad] wrist targets stay this far inside wrist_3's limits (the bridge refuses closer)
   # timeout_orient: 15.0     # [s] per-stage limits (ORIENT's clock stops while it waits for frames)
   # timeout_servo: 20.0

@@ -79,8 +79,14 @@ class CameraWorld:
         elif cmd.kind in MOTION_KINDS:
             if cmd.seq > self.done_seq and self.complete_motions:
                 if cmd.kind == CommandKind.ROTATE_WRIST:
-                    self.angle += cmd.wrist_angle - self.wrist  # +d on the wrist turns the image by +d
+                    d = cmd.wrist_angle - self.wrist  # +d on the wrist turns the image by +d
+                    self.angle += d                   # about the optical axis: the offset turns too
+                    c, s = math.cos(d), math.sin(d)
+                    self.tx, self.ty = c * self.tx + s * self.ty, -s * self.tx + c * self.ty
                     self.wrist = cmd.wrist_angle
+                elif cmd.kind == CommandKind.CENTRE:  # across the optical axis (camera y is world -y)
+                    move = np.asarray(cmd.position, dtype=float) - self.camera_position()
+                    self.tx, self.ty, self.tz = self.tx - move[0], self.ty + move[1], self.tz - move[2]
                 elif cmd.kind in (CommandKind.INSERT, CommandKind.BACKOFF):
                     self.tz += float(cmd.position[2] - self.camera_position()[2])
                 elif cmd.kind == CommandKind.LIFT:
@@ -111,7 +117,8 @@ def kinds(world):
 
 
 def test_normal_path_reaches_every_stage_and_succeeds():
-    world = CameraWorld(angle_deg=30.0)
+    # near the centre: it stays clear of the border as the view turns (no centring first)
+    world = CameraWorld(angle_deg=30.0, offset=(0.008, -0.006))
     sup = GraspSupervisor(SupervisorConfig(), FastOrient())
     stages = run(world, sup)
     assert stages == [Stage.ORIENT, Stage.SERVO, Stage.GRASP, Stage.LIFT, Stage.VERIFY, Stage.SUCCEEDED]
@@ -133,6 +140,34 @@ def test_normal_path_reaches_every_stage_and_succeeds():
     assert all(v >= 0 for v in res.stage_times.values())
     # The servo holds the wrist: no rotation about the optical axis in any twist.
     assert all(c.twist[5] == 0 for c in world.log if c.kind == CommandKind.TWIST)
+
+
+@pytest.mark.parametrize("centre", [True, False])
+def test_an_object_that_would_cross_the_border_once_turned_is_centred_first(centre):
+    # 30 deg, its centroid (-117, +88) px off the centre: turned to the vertical it would reach
+    # below the image's bottom border.
+    world = CameraWorld(angle_deg=30.0, offset=(-0.045, 0.034), depth=0.20)
+    sup = GraspSupervisor(SupervisorConfig(centre_before_turn=centre), FastOrient())
+    seen = {}
+    sup.start(world.t)
+    for _ in range(400):
+        cmd = sup.update(world.observe())
+        if cmd.kind == CommandKind.ROTATE_WRIST and "turn" not in seen:
+            seen["turn"] = (world.tx, world.ty, world.tz)
+        world.execute(cmd)
+        if sup.done:
+            break
+    assert sup.result.success, sup.result.reason
+    motions = [k for k in kinds(world) if k in MOTION_KINDS]
+    tx, ty, tz = seen["turn"]
+    if centre:
+        assert motions[:2] == [CommandKind.CENTRE, CommandKind.ROTATE_WRIST]
+        # on the optical axis when the wrist turns, at the same distance along it
+        assert math.hypot(tx, ty) < 0.004 and abs(tz - 0.20) < 0.004
+        assert abs(sup.result.look_depth - math.sqrt(0.20 ** 2 + 0.045 ** 2 + 0.034 ** 2)) < 0.01
+    else:
+        assert motions[0] == CommandKind.ROTATE_WRIST and CommandKind.CENTRE not in motions
+        assert math.hypot(tx, ty) > 0.05
 
 
 def test_orientation_uses_fifteen_fresh_frames():
@@ -292,9 +327,9 @@ def test_failed_motion_and_joint_limits_abort():
     for _ in range(40):
         cmd = sup.update(world.observe())
         world.t += DT
-        if cmd.kind == CommandKind.ROTATE_WRIST:
+        if cmd.kind in MOTION_KINDS:
             break
-    assert cmd.kind == CommandKind.ROTATE_WRIST
+    assert cmd.kind == CommandKind.CENTRE  # the first motion (65 px off the centre, 312 px long)
     world.failed_seq = cmd.seq
     assert sup.update(world.observe()).kind == CommandKind.STOP
     assert sup.result.status == Stage.ABORTED and "could not be done" in sup.result.reason

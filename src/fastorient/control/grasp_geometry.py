@@ -143,3 +143,22 @@ def top_down_pregrasp(object_point, object_axis, height: float, toward) -> tuple
     rot = top_down_rotation(closing, toward)
     position = np.asarray(object_point, dtype=float) + np.array([0.0, 0.0, height])
     return position, rot
+
+
+def centred_on(point, position, rotation) -> tuple[np.ndarray, float]:
+    """(camera position, distance): the camera moved across its optical axis onto ``point``.
+
+    The camera keeps its rotation and its distance to ``point`` along the optical axis, which is
+    returned: only its image position changes, to the principal point.
+    """
+    z = np.asarray(rotation, dtype=float)[:, 2]
+    pos = np.asarray(position, dtype=float)
+    d = np.asarray(point, dtype=float) - pos
+    along = float(d @ z)
+    return pos + d - along * z, along
+
+
+def swept_radius(centroid, major_axis: float, intrinsics) -> float:
+    """How far from the principal point (px) an object can reach while the view turns about it:
+    its centroid's distance plus half its major axis."""
+    return float(math.hypot(centroid[0] - intrinsics.cx, centroid[1] - intrinsics.cy)) + 0.5 * float(major_axis)

@@ -60,6 +60,12 @@ class SupervisorConfig:
         refine_frames: after a tilted view's top-down pre-grasp, look again with this many frames
             from straight above and correct the wrist; 0 = no second look.
         wrist_tolerance: a wrist rotation within this is skipped (rad).
+        centre_before_turn: before the wrist turns in place, move the camera across its optical
+            axis until the object is on it, when the disc that the object sweeps about the image
+            centre as the view turns (its centroid's distance from the centre plus half its major
+            axis) is wider than ``servo_fit`` of half the image's short side: turned, an object
+            off the centre would cross the border, where FastOrient's improved mode learns the
+            background, and SERVO would start with the target cut.
         wrist_margin: wrist targets stay this far inside wrist_3's limits (rad), beyond the arm
             bridge's joint_margin (0.1 rad), within which it would refuse them.
         top_tilt: a camera tilted more than this from straight down (rad) takes the grasp from
@@ -106,6 +112,7 @@ class SupervisorConfig:
     target_max_range: float = 0.45
     refine_frames: int = 5
     wrist_tolerance: float = math.radians(0.5)
+    centre_before_turn: bool = True
     wrist_margin: float = 0.2
     top_tilt: float = math.radians(15.0)
     pregrasp_height: float = 0.28

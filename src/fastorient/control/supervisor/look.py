@@ -9,7 +9,9 @@ level (more than ``level_tilt`` from straight down), where that ray meets the pl
 tall object, the object's lowest image point is where it stands on the table instead, and the
 centroid's ray is taken to that horizontal distance. Nothing found (or an object
 too long to fit once turned) backs the camera off along its optical axis once (``retry_backoff``)
-and looks again; nothing found again refuses the grasp with no wrist motion.
+and looks again; nothing found again refuses the grasp with no wrist motion. An object so far off
+the image centre that it would cross the border as the view turns about the optical axis is first
+brought onto the axis by a move across it (``centre_before_turn``); then the wrist turns.
 """
 from __future__ import annotations
 
@@ -22,7 +24,8 @@ from fastorient.control.supervisor.types import CommandKind, Stage
 
 
 class LookStages:
-    """ORIENT's sub-steps: "" (looking), "backing off", "rotating", "refining", "rerotating"."""
+    """ORIENT's sub-steps: "" (looking), "backing off", "centring", "rotating", "refining",
+    "rerotating"."""
 
     def _orient(self, obs, frame, t):
         if self._sub == "backing off":
@@ -33,6 +36,10 @@ class LookStages:
             return self._hold("looking again")
         if self._sub == "refining":
             return self._refine(obs, frame, t)
+        if self._sub == "centring":
+            if not self._motion_done(obs):
+                return self._hold("centring the object before the turn")
+            return self._rotate_wrist(self._info.wrist_target)
         if self._sub == "rerotating":
             if self._motion_done(obs):
                 return self._begin_servo(t)
@@ -112,9 +119,37 @@ class LookStages:
             self._info.wrist_rotation = 0.0
             self._info.wrist_target = wrist_now
             return self._begin_servo(t)
+        centred = self._centring(obs, est, centroid)
+        if centred is not None:
+            self._sub = "centring"
+            self._depth = centred[1]
+            return self._move(CommandKind.CENTRE, centred[0], obs.camera_rotation, cfg.pregrasp_speed,
+                              "centre the object before the wrist turns")
+        return self._rotate_wrist(target)
+
+    def _rotate_wrist(self, target):
         self._sub = "rotating"
         return self._motion(CommandKind.ROTATE_WRIST, wrist_angle=target,
                             message=f"rotate the wrist by {math.degrees(self._info.wrist_rotation):.1f} deg")
+
+    def _centring(self, obs, est, centroid):
+        """(camera position, distance) that put the object on the optical axis before the wrist
+        turns; None when it stays clear of the border as the view turns (``centre_before_turn``)
+        or its place on the table is unknown."""
+        cfg = self.config
+        k = obs.intrinsics
+        majors = [d.major_axis for d in est.detections if d.found and math.isfinite(d.major_axis)]
+        if not cfg.centre_before_turn or k is None or obs.surface_z is None or not majors:
+            return None
+        if grasp_geometry.swept_radius(centroid, float(np.median(majors)), k) <= \
+                cfg.servo_fit * 0.5 * min(k.width, k.height):
+            return None
+        rot = np.asarray(obs.camera_rotation, dtype=float)
+        pos = np.asarray(obs.camera_position, dtype=float)
+        point = grasp_geometry.object_on_table(centroid, self._depth, k, pos, rot, obs.surface_z)
+        if point is None:
+            return None
+        return grasp_geometry.centred_on(point, pos, rot)
 
     def _after_motion(self, obs, frame, t):
         """``frame`` unless it was taken before the last motion ended (it would be blurred or old)."""

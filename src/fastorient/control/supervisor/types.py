@@ -40,10 +40,11 @@ class CommandKind(str, enum.Enum):
     """What the executor should do.
 
     HOLD: keep still (stop any twist); nothing new to start.
-    BACKOFF, PREGRASP, INSERT, LIFT: Cartesian moves of the camera in a straight line to the
-        world pose ``Command.position`` / ``Command.rotation`` at up to ``Command.speed``
+    BACKOFF, PREGRASP, CENTRE, INSERT, LIFT: Cartesian moves of the camera in a straight line
+        to the world pose ``Command.position`` / ``Command.rotation`` at up to ``Command.speed``
         (back off along the optical axis to look again; the top-down pre-grasp after a tilted
-        view; the final approach along the optical axis; straight up with the object).
+        view; across the optical axis to put the object on it before the wrist turns; the final
+        approach along the optical axis; straight up with the object).
     ROTATE_WRIST: turn wrist_3 to ``Command.wrist_angle`` (rad).
     TWIST: move with the camera twist ``Command.twist`` until the next command.
     CLOSE_GRIPPER / OPEN_GRIPPER: close (force-limited) / open the fingers.
@@ -53,6 +54,7 @@ class CommandKind(str, enum.Enum):
     HOLD = "HOLD"
     BACKOFF = "BACKOFF"
     PREGRASP = "PREGRASP"
+    CENTRE = "CENTRE"
     ROTATE_WRIST = "ROTATE_WRIST"
     TWIST = "TWIST"
     INSERT = "INSERT"
@@ -63,7 +65,8 @@ class CommandKind(str, enum.Enum):
 
 
 #: Kinds that move the camera in a straight line to ``Command.position`` / ``rotation``.
-CARTESIAN_KINDS = (CommandKind.BACKOFF, CommandKind.PREGRASP, CommandKind.INSERT, CommandKind.LIFT)
+CARTESIAN_KINDS = (CommandKind.BACKOFF, CommandKind.PREGRASP, CommandKind.CENTRE, CommandKind.INSERT,
+                   CommandKind.LIFT)
 #: The kinds that start a discrete motion (carry a new ``seq``).
 MOTION_KINDS = CARTESIAN_KINDS + (CommandKind.ROTATE_WRIST, CommandKind.CLOSE_GRIPPER,
                                   CommandKind.OPEN_GRIPPER)
