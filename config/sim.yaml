@@ -72,6 +72,7 @@ grasp_supervisor:
   # servo_position_tolerance: 0.003  # [m, normalized features] converged below this error
   # servo_max_steps: 60      # SERVO gives up after this many steps
   # lost_frames: 5           # target missing this many frames in a row: abort, zero twist
+  # servo_border: 0.05       # a target reaching this share of the short side from the border: aim farther back
   # servo_twist_hold: 0.2    # [s] the last servo twist is kept until this long after its frame was taken
   # stale_after: 0.5         # [s] a frame older than this is not used
   # stale_timeout: 2.0       # [s] no fresh frame for this long: abort

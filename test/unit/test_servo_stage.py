@@ -17,6 +17,7 @@ class Det:
     area: float = 20000.0
     major_axis: float = 200.0
     mask: np.ndarray = field(default_factory=lambda: np.ones((4, 4), bool))
+    bbox: tuple = (220, 140, 200, 200)  # clear of the 24 px border band
 
 
 @dataclass
@@ -64,6 +65,25 @@ def test_it_servos_then_converges_and_holds_the_wrist():
     assert steps[-1].ok and not np.any(steps[-1].twist)
     assert all(x.twist[5] == 0 for x in steps) and all(np.any(x.twist) for x in steps[:-1])
     assert s.converged and s.steps == 5
+
+
+def test_a_target_in_the_border_band_moves_the_goal_farther_back_never_closer():
+    s = stage()
+    s.step(Det())
+    first = s.target_depth  # 200 px long at 25 cm: as close as 384 px (0.8 x 480) allows, 13 cm
+    assert abs(first - 0.25 * 200 / 384) < 1e-9
+    # a part the goal did not count came into view: 420 px, up to the top border, at 20 cm
+    s.step(Det(bbox=(220, 10, 200, 420), major_axis=420.0))
+    assert s.retargets == 1 and abs(s.target_depth - 0.2 * 420 / 384) < 1e-9
+    assert s.servo.retargets == [(s.servo.retargets[0][0], s.target_depth)]
+    s.step(Det(bbox=(220, 10, 200, 420), major_axis=100.0))  # at the border, but it would aim closer
+    s.step(Det())  # clear of the band again: the goal stays
+    assert s.retargets == 1 and abs(s.target_depth - 0.2 * 420 / 384) < 1e-9
+    for bbox in [(0, 140, 200, 200), (440, 140, 200, 200), (220, 140, 200, 330)]:  # left, right, bottom
+        t = stage()
+        t.step(Det())
+        t.step(Det(bbox=bbox, major_axis=420.0))
+        assert t.retargets == 1, bbox
 
 
 def test_lost_after_lost_frames_and_no_motion_while_unseen():

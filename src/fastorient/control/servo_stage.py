@@ -6,7 +6,11 @@ image's short side, between ``min_depth`` and ``max_depth``), steps it, and says
 done: converged, good enough after ``max_steps``, or lost after ``lost_frames`` frames without
 the target. When another region becomes the one nearest the centre (its area jumps by more than
 ``switch_ratio`` from one step to the next: a tool's shaft seen apart from its handle), the goal
-is set anew for it from the depth the servo has measured so far. The wrist is held: nothing
+is set anew for it from the depth the servo has measured so far. When the target reaches the
+image's border band (``border`` of the short side: a part the goal did not count, such as a white
+toothbrush head on a white table, has come into view), the goal is set anew farther back, never
+closer, so that it fits again: the detector learns the background in that band, and a target
+that crosses it comes and goes, and the servo would chase it. The wrist is held: nothing
 turns about the optical axis (the wrist rules have already turned it).
 
 The defaults here are the project's only servo defaults: the supervisor's ``servo_*`` parameters
@@ -21,6 +25,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from fastorient.control.servo import VispMomentServo, desired_area_for_depth
+from fastorient.vision.params import Params
 
 
 @dataclass(frozen=True)
@@ -42,6 +47,8 @@ class ServoConfig:
             image's smaller side (so its moments stay whole, and FastOrient's improved mode, which
             learns the background from the image border, still sees the border).
         switch_ratio: an area change by more than this factor between two steps is another region.
+        border: the border band, a fraction of the image's short side (FastOrient's
+            ``Params.border_fraction``): a target reaching into it moves the goal farther back.
     """
 
     gain: float = 2.5
@@ -57,10 +64,13 @@ class ServoConfig:
     max_depth: float = 0.35
     fit: float = 0.8
     switch_ratio: float = 1.5
+    border: float = Params.border_fraction
 
     def __post_init__(self):
         if not (math.isfinite(self.accept_error) and self.accept_error >= 0):
             raise ValueError(f"ServoConfig.accept_error must be a finite number >= 0, got {self.accept_error!r}")
+        if not (isinstance(self.border, (int, float)) and math.isfinite(self.border) and 0 <= self.border < 0.5):
+            raise ValueError(f"ServoConfig.border must be a fraction in [0, 0.5), got {self.border!r}")
         for name in ("gain", "max_linear", "max_angular", "position_tolerance", "min_depth", "max_depth", "fit", "switch_ratio"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
@@ -136,6 +146,7 @@ class ServoStage:
         self.servo = None
         self.last = None          # the newest ServoCommand
         self.retargets = 0
+        self.target_depth = math.nan  # the goal's depth (m)
         self.converged = False
         self._lost = 0
         self._ref = None          # the detection followed last
@@ -179,11 +190,14 @@ class ServoStage:
                 return self._hold("lost", f"target lost for {self._lost} frames")
             return self._hold("not seen", f"target not seen ({self._lost}/{c.lost_frames})")
         if self.servo is None:
-            self.servo = self.servo_factory(self.intrinsics, *goal_for(det, self.intrinsics, self.depth_now, c))
-        elif self._switched(det) and self.last is not None and self.last.depth_estimate > 0 \
-                and hasattr(self.servo, "set_desired"):
-            self.servo.set_desired(*goal_for(det, self.intrinsics, self.last.depth_estimate, c))
-            self.retargets += 1
+            area, self.target_depth = goal_for(det, self.intrinsics, self.depth_now, c)
+            self.servo = self.servo_factory(self.intrinsics, area, self.target_depth)
+        elif self.last is not None and self.last.depth_estimate > 0 and hasattr(self.servo, "set_desired"):
+            area, depth = goal_for(det, self.intrinsics, self.last.depth_estimate, c)
+            if self._switched(det) or (self._at_border(det) and depth > self.target_depth + 1e-6):
+                self.servo.set_desired(area, depth)
+                self.target_depth = depth
+                self.retargets += 1
         self._ref = det
         try:
             cmd = self.servo.step(det.mask)
@@ -206,6 +220,13 @@ class ServoStage:
         if not np.all(np.isfinite(twist)):
             return self._hold("error", "servo: non-finite twist")
         return ServoStep("servoing", twist, f"servo error {self.error * 1000:.1f} mm", cmd)
+
+    def _at_border(self, det) -> bool:
+        """The target's box reaches into the image's border band."""
+        k = self.intrinsics
+        band = self.config.border * min(k.width, k.height)
+        x, y, w, h = det.bbox
+        return x < band or y < band or x + w > k.width - band or y + h > k.height - band
 
     def _switched(self, det) -> bool:
         ref = self._ref

@@ -43,8 +43,8 @@ class SupervisorConfig:
         verify_time: VERIFY watches the hold this long (s).
         servo_gain, servo_max_linear, servo_max_angular, servo_position_tolerance,
             servo_settle_steps, servo_min_steps, servo_max_steps, servo_accept_error, lost_frames,
-            servo_min_depth, servo_max_depth, servo_fit, servo_switch_ratio: the SERVO stage's
-            (:class:`~fastorient.control.servo_stage.ServoConfig`, same defaults).
+            servo_min_depth, servo_max_depth, servo_fit, servo_switch_ratio, servo_border: the
+            SERVO stage's (:class:`~fastorient.control.servo_stage.ServoConfig`, same defaults).
         servo_twist_hold: between camera frames the last servo twist is kept until this long
             after its frame was taken (s), then the arm holds still until a new frame comes: a
             late frame moves the arm for less time.
@@ -103,6 +103,7 @@ class SupervisorConfig:
     servo_max_depth: float = _SERVO.max_depth
     servo_fit: float = _SERVO.fit
     servo_switch_ratio: float = _SERVO.switch_ratio
+    servo_border: float = _SERVO.border
     servo_twist_hold: float = 0.2
     stale_after: float = 0.5
     stale_timeout: float = 2.0
@@ -130,7 +131,7 @@ class SupervisorConfig:
                            max_steps=self.servo_max_steps, accept_error=self.servo_accept_error,
                            lost_frames=self.lost_frames, min_depth=self.servo_min_depth,
                            max_depth=self.servo_max_depth, fit=self.servo_fit,
-                           switch_ratio=self.servo_switch_ratio)
+                           switch_ratio=self.servo_switch_ratio, border=self.servo_border)
 
 
 __all__ = ["SupervisorConfig"]
