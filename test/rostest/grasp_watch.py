@@ -41,9 +41,9 @@ class GraspWatch:
         self.joints_at = 0.0
         chain = ArmChain.from_urdf(rospy.get_param("/robot_description"))
         self.names, self.lower, self.upper = chain.joint_names, chain.lower, chain.upper
-        rospy.Subscriber("camera_twist", TwistStamped, self._on_twist, queue_size=100)
-        rospy.Subscriber("joint_states", JointState, self._on_joints, queue_size=20)
-        rospy.Subscriber("grasp/result", GraspActionResult, self._on_result, queue_size=10)
+        self._subs = [rospy.Subscriber("camera_twist", TwistStamped, self._on_twist, queue_size=100),
+                      rospy.Subscriber("joint_states", JointState, self._on_joints, queue_size=20),
+                      rospy.Subscriber("grasp/result", GraspActionResult, self._on_result, queue_size=10)]
 
     def _on_result(self, msg):
         with self.lock:
@@ -79,9 +79,17 @@ class GraspWatch:
         assert resp.success, resp.message
 
     def client(self, timeout=40.0):
+        """The grasp action client, once the server is up and every topic watched here is connected
+        to all its publishers (a twist sent before a subscriber connects is never seen)."""
         client = actionlib.SimpleActionClient("grasp", GraspAction)
         assert client.wait_for_server(rospy.Duration(timeout)), "no grasp action server"
-        return client
+        deadline = time.monotonic() + timeout
+        while True:
+            missing = [s.resolved_name for s in self._subs if s.get_num_connections() < len(publishers(s.resolved_name))]
+            if not missing:
+                return client
+            assert time.monotonic() < deadline, f"not connected to every publisher of {missing}"
+            time.sleep(0.05)
 
     def run_goal(self, client, actions=None, goal_timeout=0.0, wait=60.0):
         """Send one goal; ``actions`` = {stage: (delay [s], f(client))} run once when feedback first
@@ -167,6 +175,12 @@ class GraspWatch:
         """Nonzero twists stamped after ``since``."""
         with self.lock:
             return [tw for _, stamp, tw in self.twists if stamp >= since and tw != ZERO]
+
+
+def publishers(topic):
+    """The nodes the master lists as publishing ``topic`` (a resolved name)."""
+    pubs, _, _ = rosgraph.Master(rospy.get_name()).getSystemState()
+    return next((nodes for name, nodes in pubs if name == topic), [])
 
 
 def wait_respawned(name, old_pid, timeout=30.0):
