@@ -193,11 +193,13 @@ class ServoStage:
             area, self.target_depth = goal_for(det, self.intrinsics, self.depth_now, c)
             self.servo = self.servo_factory(self.intrinsics, area, self.target_depth)
         elif self.last is not None and self.last.depth_estimate > 0 and hasattr(self.servo, "set_desired"):
-            area, depth = goal_for(det, self.intrinsics, self.last.depth_estimate, c)
-            if self._switched(det) or (self._at_border(det) and depth > self.target_depth + 1e-6):
-                self.servo.set_desired(area, depth)
-                self.target_depth = depth
-                self.retargets += 1
+            switched = self._switched(det)
+            if switched or self._at_border(det):  # the goal is worked out only then, not every frame
+                area, depth = goal_for(det, self.intrinsics, self.last.depth_estimate, c)
+                if switched or depth > self.target_depth + 1e-6:
+                    self.servo.set_desired(area, depth)
+                    self.target_depth = depth
+                    self.retargets += 1
         self._ref = det
         try:
             cmd = self.servo.step(det.mask)
