@@ -63,7 +63,9 @@ slow render on a loaded machine), a due frame waits, so the camera rate drops in
 simulation slowing down. With ``~lockstep`` the physics advances only through the ``step``
 service and /clock is published (set /use_sim_time for the other nodes). One thread owns the
 simulation (PyBullet is not shared between threads): ROS callbacks hand it their work and wait
-for the answer.
+for the answer. In real time the wrist frames are rendered on a second client in a thread of
+their own (``~render_thread``, fastorient.sim.render_mirror): a slow frame (180-240 ms with
+Debian 13's Mesa) then lowers the camera rate but holds up neither the physics nor joint_states.
 
 Parameters: :data:`PARAMS` (every one is listed, with its default, in config/sim.yaml).
 """
@@ -121,6 +123,9 @@ PARAMS = {
     "seed": Param(0, int, non_negative, "places the object and the clutter"),
     "gui": Param(False, bool, doc="open PyBullet's window"),
     "renderer": Param("auto", str, _renderer, "auto | tiny | egl"),
+    "render_thread": Param(True, bool, doc="render the wrist camera on a second client in a thread "
+                                           "of its own, so that a slow frame does not hold up the "
+                                           "physics and joint_states (real time only)"),
     "camera_rate": Param(15.0, float, positive, "[Hz] wrist camera (simulated time)"),
     "state_rate": Param(50.0, float, positive, "[Hz] joint_states, tf and gripper feedback"),
     "real_time_factor": Param(1.0, float, non_negative, "simulated s per wall s; 0 = as fast as possible"),
@@ -185,7 +190,8 @@ class SimNode(EvaluationServices):
         self.runner = SimRunner(
             gui=cfg["gui"], renderer=cfg["renderer"], real_time_factor=cfg["real_time_factor"],
             lockstep=self.lockstep, camera_rate=cfg["camera_rate"], state_rate=cfg["state_rate"],
-            call_timeout=cfg["service_timeout"], should_stop=rospy.is_shutdown,
+            call_timeout=cfg["service_timeout"], render_thread=cfg["render_thread"],
+            should_stop=rospy.is_shutdown,
             log=lambda text: rospy.logwarn("sim_node: %s", text),
             driver_options={"command_timeout": cfg["command_timeout"],
                             "gripper_tolerance": cfg["gripper_tolerance"],
@@ -238,7 +244,11 @@ class SimNode(EvaluationServices):
 
     def _publish_camera(self):
         header = Header(stamp=self.sim_stamp(), frame_id=self.cfg["camera_frame"])
-        msg = rgb_to_image(self.world.camera_rgb(), header=header)
+        return self.runner.render_frame(lambda rgb: self._send_frame(rgb, header))
+
+    def _send_frame(self, rgb, header):
+        """Publish one frame, stamped with the physics state it shows (any thread)."""
+        msg = rgb_to_image(rgb, header=header)
         k, w, h = self.world.camera_intrinsics()
         info = CameraInfo(header=header, width=int(w), height=int(h), distortion_model="plumb_bob")
         info.K, info.D, info.R, info.P = pinhole_matrices(k)

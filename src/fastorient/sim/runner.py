@@ -23,6 +23,13 @@ the runner; everything about time and threads is here, where it is tested withou
 - **Hooks** (set by the owner; run on the simulation thread): ``on_step()`` after every physics
   step (e.g. /clock), ``on_state()`` at ``state_rate`` (joint states, tf), ``on_camera()`` at
   ``camera_rate`` while ``camera_wanted()`` (someone listens); all in simulated time.
+  ``on_camera`` gets its image with :meth:`render_frame`.
+- **Render thread.** With ``render_thread`` (real time only; lock-step and the GUI render on the
+  simulation thread) :meth:`render_frame` has the frame rendered by a
+  :class:`~fastorient.sim.render_mirror.RenderMirror` on a second client in its own thread, so
+  that a slow frame (180-240 ms on Debian 13's Mesa) does not hold up the physics and the state
+  hooks; while a frame is being rendered, a due one is skipped. Should the mirror fail, frames are
+  rendered on the simulation thread again.
 - **Evaluation only** (:mod:`fastorient.sim.scene_services`): :meth:`reset_scene`,
   :meth:`ground_truth`, :meth:`hide_object`, :meth:`reach` (the evaluation's scripted approach),
   :meth:`stop`. A stop or a reset ends a running blocking motion first.
@@ -94,6 +101,8 @@ class SimRunner(SceneServices):
         clock_epoch: simulated clock at the start (s); None: the wall time now, or 1.0 in
             lock-step (a clock that starts near zero, as /use_sim_time expects).
         driver_options: keyword arguments of :class:`SimDriver` (command_timeout, ...).
+        render_thread: render wrist frames in a thread of their own (see the module docstring;
+            ignored in lock-step and with the GUI).
         should_stop: ``f() -> bool``, polled by the loops (e.g. rospy.is_shutdown).
         log: ``f(message)`` for warnings from the simulation thread (default: logging).
 
@@ -104,7 +113,7 @@ class SimRunner(SceneServices):
     def __init__(self, gui: bool = False, renderer: str = "auto", real_time_factor: float = 1.0,
                  lockstep: bool = False, camera_rate: float = 15.0, state_rate: float = 50.0,
                  call_timeout: float = 60.0, clock_epoch: Optional[float] = None,
-                 driver_options: Optional[dict] = None,
+                 driver_options: Optional[dict] = None, render_thread: bool = False,
                  should_stop: Optional[Callable[[], bool]] = None,
                  log: Optional[Callable[[str], None]] = None):
         for name, value in (("camera_rate", camera_rate), ("state_rate", state_rate),
@@ -143,6 +152,10 @@ class SimRunner(SceneServices):
         self.frames = 0
         self.world = _make_world(self, gui=bool(gui), renderer=str(renderer))
         self.driver = SimDriver(self.world, **(driver_options or {}))
+        self.mirror = None
+        if render_thread and not self.lockstep and not gui:
+            from fastorient.sim.render_mirror import RenderMirror
+            self.mirror = RenderMirror(self.world, log=self.log)  # before the first scene
 
     # ------------------------------------------------------------------ time
     @property
@@ -226,8 +239,8 @@ class SimRunner(SceneServices):
                 return  # real time first: a frame waits until the physics has caught up
             if self.camera_wanted():
                 self._next_cam = t + 1.0 / self.camera_rate
-                self.on_camera()
-                self.frames += 1
+                if self.on_camera() is not False:  # False: no frame made (render thread busy)
+                    self.frames += 1
 
     # ------------------------------------------------------------- the loop
     def claim(self) -> None:
@@ -253,7 +266,20 @@ class SimRunner(SceneServices):
         finally:
             self._closed = True
             self._fail_pending(RuntimeError("the simulation has stopped"))
+            if self.mirror is not None:
+                self.mirror.close()
             self.world.close()
+
+    def render_frame(self, deliver: Callable[[np.ndarray], None]) -> bool:
+        """The wrist image of the scene now, handed to ``deliver(rgb)`` (HxWx3 uint8).
+
+        On the simulation thread: at once, or -- with the render thread -- later, from that thread.
+        Returns False when no frame was made (the render thread is busy with the last one).
+        """
+        if self.mirror is not None and self.mirror.failed is None:
+            return self.mirror.request(deliver)
+        deliver(self.world.camera_rgb())
+        return True
 
     def _run_jobs(self, in_motion: bool) -> None:
         deferred = []

@@ -62,6 +62,7 @@ from fastorient.sim.names import require_name
 from fastorient.sim.native_output import native_stdout_to_stderr
 from fastorient.sim.objects import ObjectSpec, get_object, long_axis_endpoints, spawn_object
 from fastorient.sim.physics import TIME_STEP
+from fastorient.sim.render_mirror import SceneLoggingClient
 from fastorient.sim.robot import UR10, rot_to_quat
 from fastorient.sim.scripted_motion import ScriptedMotion
 from fastorient.sim.scene import ROBOT_BASE, ROBOT_YAW, TABLE, SceneSpec, place
@@ -106,7 +107,8 @@ class SimWorld(ScriptedMotion):
         require_name("renderer", renderer, RENDERERS)
         # BulletClient connects with options "", which PyBullet's C code echoes ("argv[0]=") on fd 1.
         with native_stdout_to_stderr():
-            self.bullet: BulletClient | None = BulletClient(
+            # It logs the calls that build the scene for a RenderMirror (fastorient.sim.render_mirror).
+            self.bullet: BulletClient | None = SceneLoggingClient(
                 connection_mode=p.GUI if gui else p.DIRECT)
         #: The client's integer id (for code that calls pybullet itself); None once closed.
         self.client: int | None = self.bullet._client
