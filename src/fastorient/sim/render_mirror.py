@@ -42,6 +42,7 @@ from __future__ import annotations
 import copy
 import logging
 import queue
+import signal
 import socket
 import subprocess
 import sys
@@ -309,4 +310,7 @@ def serve(conn: Connection) -> None:
 __all__ = ["RenderMirror", "SceneLoggingClient", "SCENE_CALLS", "scene_state", "serve"]
 
 if __name__ == "__main__":
+    # roslaunch's Ctrl-C reaches the whole process group: the mirror ends with its owner's
+    # connection (closed, or None sent), not before it.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     serve(Connection(int(sys.argv[1])))
