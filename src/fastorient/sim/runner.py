@@ -28,7 +28,7 @@ the runner; everything about time and threads is here, where it is tested withou
   simulation thread) :meth:`render_frame` has the frame rendered by a
   :class:`~fastorient.sim.render_mirror.RenderMirror` on a second client in its own thread, so
   that a slow frame (180-240 ms on Debian 13's Mesa) does not hold up the physics and the state
-  hooks; while a frame is being rendered, a due one is skipped. Should the mirror fail, frames are
+  hooks; while a frame is being rendered, a due one waits for the next physics step. Should the mirror fail, frames are
   rendered on the simulation thread again.
 - **Evaluation only** (:mod:`fastorient.sim.scene_services`): :meth:`reset_scene`,
   :meth:`ground_truth`, :meth:`hide_object`, :meth:`reach` (the evaluation's scripted approach),
@@ -237,10 +237,10 @@ class SimRunner(SceneServices):
         if self.on_camera is not None and (t + 1e-9 >= self._next_cam or t < self._next_cam - 1.0):
             if self.lag() > 1.0 / self.camera_rate:
                 return  # real time first: a frame waits until the physics has caught up
-            if self.camera_wanted():
+            # False: no frame made (the render thread is busy); it is due again at the next step
+            if self.camera_wanted() and self.on_camera() is not False:
                 self._next_cam = t + 1.0 / self.camera_rate
-                if self.on_camera() is not False:  # False: no frame made (render thread busy)
-                    self.frames += 1
+                self.frames += 1
 
     # ------------------------------------------------------------- the loop
     def claim(self) -> None:
