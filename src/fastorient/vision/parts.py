@@ -6,7 +6,8 @@ different chromaticities (brightness left out, so that shading and highlights ne
 object) and the two parts do not line up: the parts of one two-coloured object (a screwdriver's
 handle and shaft, scissors' rings and blades, a knife's handle and blade) lie along one axis,
 two touching objects do not. A part enclosed by the other (a label, a logo) is never split off.
-The part nearest the image centre is then the target.
+The part nearest the image centre is then the target. Touching objects of one colour are cut
+by their outline instead (:mod:`fastorient.vision.cut`).
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ import cv2
 import numpy as np
 
 from fastorient.vision import steps
+from fastorient.vision.cut import cut_touching
 
 #: Two chromaticities closer than this (rg chromaticity, times 255) are one colour.
 MIN_CHROMA_DISTANCE = 40.0
@@ -99,6 +101,14 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
     hull = cv2.contourArea(cv2.convexHull(target.contour))
     if hull <= 0 or target.area >= MIN_SOLIDITY_TO_SPLIT * hull:
         return target
+    split = _split_by_colour(work, target, min_area, image_size, open_kernel)
+    if split is not target:
+        return split
+    return cut_touching(target, min_area, image_size, _line_up)  # one colour: by its outline
+
+
+def _split_by_colour(work, target, min_area, image_size, open_kernel) -> steps.Region:
+    """The part nearest the centre when ``target`` is two touching objects of two colours."""
     x, y, w, h = target.bbox
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [target.contour - np.array([x, y], dtype=target.contour.dtype)], -1,

@@ -1,0 +1,116 @@
+"""Touching objects of one colour: the target region cut where its outline pinches in.
+
+:mod:`fastorient.vision.parts` splits a region of two clear colours. Two gray tools, or a black
+box and a black bar, are one colour; what still tells them apart is their shape: each object
+seen from above is nearly convex, and where two of them touch, the outline of their union
+pinches in on both sides of the contact (two deep convexity defects). The region is cut along
+the line between two such defects when
+
+- one part is nearly convex (:data:`PART_SOLIDITY`), and so is the other or it is clearly more
+  convex than the region (:data:`SOLIDITY_GAIN`: two objects that still touch, cut once more
+  when they are the nearer part); a banana has a single deep defect;
+- each part holds at least :data:`MIN_PART_SHARE` of the region;
+- the parts do not line up (:func:`fastorient.vision.parts.line_up`): a screwdriver's handle and
+  shaft, or a hammer's head and handle, pinch in too, but one lies along the other's axis.
+
+Of the cuts that qualify, the shortest wins, and the part nearest the image centre is the target.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from typing import List, Optional, Tuple
+
+import cv2
+import numpy as np
+
+from fastorient.vision import steps
+
+#: A defect at least this deep (times the square root of the region's area) is a pinch.
+MIN_DEFECT_DEPTH = 0.08
+#: Each part after the cut is at least this convex (area / convex hull area).
+PART_SOLIDITY = 0.88
+#: A part that is not nearly convex is at least this much more convex than the region (the cut
+#: took a concavity away: objects that still touch, cut again).
+SOLIDITY_GAIN = 0.04
+#: Each part holds at least this share of the region's pixels.
+MIN_PART_SHARE = 0.12
+#: At most this many of the deepest defects are paired.
+MAX_DEFECTS = 5
+
+
+def _parts_of(inside: np.ndarray, p, q, min_area: float) -> Optional[List[steps.Region]]:
+    """The two largest parts of the filled region ``inside`` cut along the segment p-q."""
+    cut = inside.copy()
+    cv2.line(cut, tuple(int(v) for v in p), tuple(int(v) for v in q), 0, thickness=2)
+    parts = sorted(steps.contour_regions(cut, min_area), key=lambda r: r.area, reverse=True)
+    return parts[:2] if len(parts) >= 2 else None
+
+
+def _solidity(region: steps.Region) -> float:
+    hull = cv2.contourArea(cv2.convexHull(region.contour))
+    return region.area / hull if hull > 0 else 0.0
+
+
+def cut_touching(target: steps.Region, min_area: float, image_size: Tuple[int, int],
+                 line_up, depth: int = 1) -> steps.Region:
+    """``target``, or the part of it nearest the image centre when its outline says it is two
+    nearly convex objects that touch (module docstring).
+
+    Args:
+        target: a concave region from :func:`fastorient.vision.steps.contour_regions`.
+        min_area: the smallest part that counts as an object, pixels.
+        image_size: ``(width, height)`` of the working image.
+        line_up: ``f(a, b) -> bool``, whether two parts lie along one axis (one object).
+        depth: how many more cuts a part that is still concave may get (three objects).
+    """
+    contour = target.contour
+    if len(contour) < 8:
+        return target
+    try:
+        hull = cv2.convexHull(contour, returnPoints=False)
+        defects = cv2.convexityDefects(contour, hull)
+    except cv2.error:  # a self-touching outline
+        return target
+    if defects is None:
+        return target
+    defects = defects[:, 0]
+    deep = defects[defects[:, 3] >= MIN_DEFECT_DEPTH * math.sqrt(target.area) * 256.0]
+    if len(deep) < 2:
+        return target
+    deep = deep[np.argsort(-deep[:, 3])][:MAX_DEFECTS]
+    x, y, w, h = target.bbox
+    offset = np.array([x, y])
+    inside = np.zeros((h, w), np.uint8)
+    cv2.drawContours(inside, [contour - offset.astype(contour.dtype)], -1, 255, cv2.FILLED)
+    whole = _solidity(target)
+    best, best_length = None, math.inf
+    for d1, d2 in itertools.combinations(deep, 2):
+        p, q = contour[d1[2], 0] - offset, contour[d2[2], 0] - offset
+        length = float(np.hypot(*(p - q)))
+        if length >= best_length:
+            continue
+        parts = _parts_of(inside, p, q, max(min_area, MIN_PART_SHARE * target.area))
+        if parts is None:
+            continue
+        solid = sorted(_solidity(r) for r in parts)
+        # one part an object (nearly convex), the other an object too or objects still touching
+        if solid[1] < PART_SOLIDITY or solid[0] < min(PART_SOLIDITY, whole + SOLIDITY_GAIN):
+            continue
+        if line_up(*parts):
+            continue
+        best, best_length = parts, length
+    if best is None:
+        return target
+    cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
+    part = min(best, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)
+    part.contour = part.contour + offset.astype(part.contour.dtype)
+    part.centroid = (part.centroid[0] + x, part.centroid[1] + y)
+    bx, by, bw, bh = part.bbox
+    part.bbox = (bx + x, by + y, bw, bh)
+    if depth > 0 and _solidity(part) < PART_SOLIDITY:  # three objects: cut the nearer two again
+        return cut_touching(part, min_area, image_size, line_up, depth - 1)
+    return part
+
+
+__all__ = ["cut_touching", "MIN_DEFECT_DEPTH", "PART_SOLIDITY", "MIN_PART_SHARE"]
