@@ -84,12 +84,14 @@ def cut_touching(target: steps.Region, min_area: float, image_size: Tuple[int, i
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [contour - offset.astype(contour.dtype)], -1, 255, cv2.FILLED)
     whole = _solidity(target)
-    best, best_length = None, math.inf
-    for d1, d2 in itertools.combinations(deep, 2):
-        p, q = contour[d1[2], 0] - offset, contour[d2[2], 0] - offset
-        length = float(np.hypot(*(p - q)))
-        if length >= best_length:
-            continue
+    best = None
+    pairs = sorted(((float(np.hypot(*(contour[d1[2], 0] - contour[d2[2], 0]))), d1[2], d2[2])
+                    for d1, d2 in itertools.combinations(deep, 2)), key=lambda c: c[0])
+    for _, i, j in pairs:  # the shortest cut that qualifies
+        p, q = contour[i, 0] - offset, contour[j, 0] - offset
+        mid = (p + q) // 2
+        if inside[int(mid[1]), int(mid[0])] == 0:
+            continue  # two defects of one concave side: the line runs outside the region
         parts = _parts_of(inside, p, q, max(min_area, MIN_PART_SHARE * target.area))
         if parts is None:
             continue
@@ -97,9 +99,9 @@ def cut_touching(target: steps.Region, min_area: float, image_size: Tuple[int, i
         # one part an object (nearly convex), the other an object too or objects still touching
         if solid[1] < PART_SOLIDITY or solid[0] < min(PART_SOLIDITY, whole + SOLIDITY_GAIN):
             continue
-        if line_up(*parts):
-            continue
-        best, best_length = parts, length
+        if not line_up(*parts):
+            best = parts
+            break
     if best is None:
         return target
     cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
