@@ -6,9 +6,11 @@ seen from above is nearly convex, and where two of them touch, the outline of th
 pinches in on both sides of the contact (two deep convexity defects). The region is cut along
 the line between two such defects when
 
-- one part is nearly convex (:data:`PART_SOLIDITY`), and so is the other or it is clearly more
-  convex than the region (:data:`SOLIDITY_GAIN`: two objects that still touch, cut once more
-  when they are the nearer part); a banana has a single deep defect;
+- one part is nearly convex (:data:`PART_SOLIDITY`), and so is the other, or the other is
+  clearly more convex than the region (:data:`SOLIDITY_GAIN`); when the part nearest the centre
+  is not nearly convex it is cut in turn (three objects that touch), or it is kept when what was
+  cut off is large (:data:`CUT_OFF_SHARE`: a box beside a fork, not a scissors' ring); a banana
+  has a single deep defect;
 - each part holds at least :data:`MIN_PART_SHARE` of the region;
 - the parts do not line up (:func:`fastorient.vision.parts.line_up`): a screwdriver's handle and
   shaft, or a hammer's head and handle, pinch in too, but one lies along the other's axis.
@@ -33,8 +35,11 @@ PART_SOLIDITY = 0.88
 #: A part that is not nearly convex is at least this much more convex than the region (the cut
 #: took a concavity away: objects that still touch, cut again).
 SOLIDITY_GAIN = 0.04
+#: A nearer part that is not nearly convex (and cannot be cut in turn) is an object only when
+#: what was cut off holds at least this share of the region (a scissors' ring holds less).
+CUT_OFF_SHARE = 0.25
 #: Each part holds at least this share of the region's pixels.
-MIN_PART_SHARE = 0.12
+MIN_PART_SHARE = 0.2
 #: At most this many of the deepest defects are paired.
 MAX_DEFECTS = 5
 
@@ -62,7 +67,8 @@ def cut_touching(target: steps.Region, min_area: float, image_size: Tuple[int, i
         min_area: the smallest part that counts as an object, pixels.
         image_size: ``(width, height)`` of the working image.
         line_up: ``f(a, b) -> bool``, whether two parts lie along one axis (one object).
-        depth: how many more cuts a part that is still concave may get (three objects).
+        depth: how many more cuts the nearer part may get when it is still concave (three
+            objects).
     """
     contour = target.contour
     if len(contour) < 8:
@@ -84,7 +90,7 @@ def cut_touching(target: steps.Region, min_area: float, image_size: Tuple[int, i
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [contour - offset.astype(contour.dtype)], -1, 255, cv2.FILLED)
     whole = _solidity(target)
-    best = None
+    cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
     pairs = sorted(((float(np.hypot(*(contour[d1[2], 0] - contour[d2[2], 0]))), d1[2], d2[2])
                     for d1, d2 in itertools.combinations(deep, 2)), key=lambda c: c[0])
     for _, i, j in pairs:  # the shortest cut that qualifies
@@ -95,24 +101,35 @@ def cut_touching(target: steps.Region, min_area: float, image_size: Tuple[int, i
         parts = _parts_of(inside, p, q, max(min_area, MIN_PART_SHARE * target.area))
         if parts is None:
             continue
-        solid = sorted(_solidity(r) for r in parts)
+        solid = [_solidity(r) for r in parts]
         # one part an object (nearly convex), the other an object too or objects still touching
-        if solid[1] < PART_SOLIDITY or solid[0] < min(PART_SOLIDITY, whole + SOLIDITY_GAIN):
+        if max(solid) < PART_SOLIDITY or min(solid) < min(PART_SOLIDITY, whole + SOLIDITY_GAIN):
             continue
-        if not line_up(*parts):
-            best = parts
-            break
-    if best is None:
-        return target
-    cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
-    part = min(best, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)
-    part.contour = part.contour + offset.astype(part.contour.dtype)
-    part.centroid = (part.centroid[0] + x, part.centroid[1] + y)
-    bx, by, bw, bh = part.bbox
-    part.bbox = (bx + x, by + y, bw, bh)
-    if depth > 0 and _solidity(part) < PART_SOLIDITY:  # three objects: cut the nearer two again
-        return cut_touching(part, min_area, image_size, line_up, depth - 1)
-    return part
+        if line_up(*parts):
+            continue
+        k = min(range(2), key=lambda n: (parts[n].centroid[0] - cx) ** 2 + (parts[n].centroid[1] - cy) ** 2)
+        part = _shifted(parts[k], offset)
+        if solid[k] >= PART_SOLIDITY:
+            if solid[1 - k] >= PART_SOLIDITY or parts[1 - k].area >= CUT_OFF_SHARE * target.area:
+                return part
+            continue  # a small concave part cut off: a mug's handle
+        if depth > 0:  # the nearer part may be objects that still touch: cut it in turn
+            nearer = cut_touching(part, min_area, image_size, line_up, depth - 1)
+            if nearer is not part:
+                return nearer
+        if parts[1 - k].area >= CUT_OFF_SHARE * target.area:
+            return part  # a concave object (a fork, a mug) with a neighbour cut off
+        # else a small part of one object was cut off (a scissors' ring): not this cut
+    return target
+
+
+def _shifted(region: steps.Region, offset) -> steps.Region:
+    x, y = int(offset[0]), int(offset[1])
+    region.contour = region.contour + np.array([x, y], dtype=region.contour.dtype)
+    region.centroid = (region.centroid[0] + x, region.centroid[1] + y)
+    bx, by, bw, bh = region.bbox
+    region.bbox = (bx + x, by + y, bw, bh)
+    return region
 
 
 __all__ = ["cut_touching", "MIN_DEFECT_DEPTH", "PART_SOLIDITY", "MIN_PART_SHARE"]

@@ -102,13 +102,15 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
     if hull <= 0 or target.area >= MIN_SOLIDITY_TO_SPLIT * hull:
         return target
     split = _split_by_colour(work, target, min_area, image_size, open_kernel)
-    if split is not target:
-        return split
-    return cut_touching(target, min_area, image_size, _line_up)  # one colour: by its outline
+    if split is None:  # one colour: by its outline
+        return cut_touching(target, min_area, image_size, _line_up)
+    return split
 
 
-def _split_by_colour(work, target, min_area, image_size, open_kernel) -> steps.Region:
-    """The part nearest the centre when ``target`` is two touching objects of two colours."""
+def _split_by_colour(work, target, min_area, image_size, open_kernel) -> Optional[steps.Region]:
+    """The part nearest the centre when ``target`` is two touching objects of two colours;
+    ``target`` when its two colours are one object's (they line up, or one encloses the other);
+    None when it is of one colour."""
     x, y, w, h = target.bbox
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [target.contour - np.array([x, y], dtype=target.contour.dtype)], -1,
@@ -123,21 +125,21 @@ def _split_by_colour(work, target, min_area, image_size, open_kernel) -> steps.R
         along = mean / norm
         across = std - along * float(std @ along)
         if 255.0 * float(np.linalg.norm(across)) / norm < MIN_CHROMA_DISTANCE / 8:
-            return target
+            return None
     # samples on a grid of about _SAMPLES points over the region
     step = max(1, int(math.sqrt(target.area / _SAMPLES)))
     pixels = roi[::step, ::step][inside[::step, ::step] > 0].astype(np.float32)
     if len(pixels) < 8:
-        return target
+        return None
     # one colour (the usual case): fewer than MIN_PART_SHARE of the pixels lie farther than
     # half the distance two colours would have from the median chromaticity
     chroma = _chromaticity(pixels)
     far = ((chroma - np.median(chroma, axis=0)) ** 2).sum(axis=1) > (MIN_CHROMA_DISTANCE / 2) ** 2
     if np.count_nonzero(far) < MIN_PART_SHARE * len(chroma):
-        return target
+        return None
     centres = _two_colours(pixels)
     if centres is None:
-        return target
+        return None
     # the two colours' boundary in chromaticity is a line, which is a plane through black in
     # RGB: 255 (r d0 + g d1) / (r + g + b + 3) = mid . d, so one affine transform decides
     d = (centres[1] - centres[0]).astype(np.float64)
