@@ -6,14 +6,18 @@ seen from above is nearly convex, and where two of them touch, the outline of th
 pinches in on both sides of the contact (two deep convexity defects). The region is cut along
 the line between two such defects when
 
+- the line runs inside the region, and each part holds at least :data:`MIN_PART_SHARE` of it;
 - one part is nearly convex (:data:`PART_SOLIDITY`), and so is the other, or the other is
-  clearly more convex than the region (:data:`SOLIDITY_GAIN`); when the part nearest the centre
-  is not nearly convex it is cut in turn (three objects that touch), or it is kept when what was
-  cut off is large (:data:`CUT_OFF_SHARE`: a box beside a fork, not a scissors' ring); a banana
-  has a single deep defect;
-- each part holds at least :data:`MIN_PART_SHARE` of the region;
-- the parts do not line up (:func:`fastorient.vision.parts.line_up`): a screwdriver's handle and
-  shaft, or a hammer's head and handle, pinch in too, but one lies along the other's axis.
+  clearly more convex than the region (:data:`SOLIDITY_GAIN`). A concave part cut off must be
+  large (:data:`CUT_OFF_SHARE`: not a mug's handle). When the part nearest the centre is the
+  concave one it is cut in turn (three objects that touch), or kept when what was cut off is
+  large (a box beside a fork); a banana has a single deep defect;
+- the parts do not line up (``line_up``, from :mod:`fastorient.vision.parts`): a screwdriver's
+  handle and shaft, or a hammer's head and handle, pinch in too, but one lies along the other's
+  axis.
+
+Only a region of one colour is cut (:func:`fastorient.vision.parts.split_touching` decides):
+two colours that belong together, a scissors' red rings and steel blades, are one object.
 
 Of the cuts that qualify, the shortest wins, and the part nearest the image centre is the target.
 """
@@ -35,8 +39,8 @@ PART_SOLIDITY = 0.88
 #: A part that is not nearly convex is at least this much more convex than the region (the cut
 #: took a concavity away: objects that still touch, cut again).
 SOLIDITY_GAIN = 0.04
-#: A nearer part that is not nearly convex (and cannot be cut in turn) is an object only when
-#: what was cut off holds at least this share of the region (a scissors' ring holds less).
+#: A concave part is cut off, or kept as the nearer part (when it cannot be cut in turn), only
+#: when what was cut off holds at least this share of the region (a mug's handle holds less).
 CUT_OFF_SHARE = 0.25
 #: Each part holds at least this share of the region's pixels.
 MIN_PART_SHARE = 0.2
@@ -132,4 +136,5 @@ def _shifted(region: steps.Region, offset) -> steps.Region:
     return region
 
 
-__all__ = ["cut_touching", "MIN_DEFECT_DEPTH", "PART_SOLIDITY", "MIN_PART_SHARE"]
+__all__ = ["cut_touching", "MIN_DEFECT_DEPTH", "PART_SOLIDITY", "SOLIDITY_GAIN", "CUT_OFF_SHARE",
+           "MIN_PART_SHARE"]
