@@ -112,7 +112,7 @@ def cut_touching(target: steps.Region, min_area: float, image_size: Tuple[int, i
         if line_up(*parts):
             continue
         k = min(range(2), key=lambda n: (parts[n].centroid[0] - cx) ** 2 + (parts[n].centroid[1] - cy) ** 2)
-        part = _shifted(parts[k], offset)
+        part = steps.shifted(parts[k], x, y)
         if solid[k] >= PART_SOLIDITY:
             if solid[1 - k] >= PART_SOLIDITY or parts[1 - k].area >= CUT_OFF_SHARE * target.area:
                 return part
@@ -125,15 +125,6 @@ def cut_touching(target: steps.Region, min_area: float, image_size: Tuple[int, i
             return part  # a concave object (a fork, a mug) with a neighbour cut off
         # else a small part of one object was cut off (a scissors' ring): not this cut
     return target
-
-
-def _shifted(region: steps.Region, offset) -> steps.Region:
-    x, y = int(offset[0]), int(offset[1])
-    region.contour = region.contour + np.array([x, y], dtype=region.contour.dtype)
-    region.centroid = (region.centroid[0] + x, region.centroid[1] + y)
-    bx, by, bw, bh = region.bbox
-    region.bbox = (bx + x, by + y, bw, bh)
-    return region
 
 
 __all__ = ["cut_touching", "MIN_DEFECT_DEPTH", "PART_SOLIDITY", "SOLIDITY_GAIN", "CUT_OFF_SHARE",

@@ -155,11 +155,7 @@ def _grown(region: np.ndarray, origin, inside: np.ndarray, at, n_inside: int,
             or best.area > max_area):
         return None
     ox, oy = origin
-    best.contour = best.contour + np.array([ox, oy], dtype=best.contour.dtype)
-    best.centroid = (best.centroid[0] + ox, best.centroid[1] + oy)
-    px, py, pw, ph = best.bbox
-    best.bbox = (px + ox, py + oy, pw, ph)
-    return best
+    return steps.shifted(best, ox, oy)
 
 
 def _cast_shadow(roi: np.ndarray, grown: steps.Region, target: steps.Region, origin,

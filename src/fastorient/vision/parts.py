@@ -160,8 +160,4 @@ def _split_by_colour(work, target, min_area, image_size, open_kernel) -> Optiona
         return target
     cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
     best = min(found, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)
-    best.contour = best.contour + np.array([x, y], dtype=best.contour.dtype)
-    best.centroid = (best.centroid[0] + x, best.centroid[1] + y)
-    bx, by, bw, bh = best.bbox
-    best.bbox = (bx + x, by + y, bw, bh)
-    return best
+    return steps.shifted(best, x, y)

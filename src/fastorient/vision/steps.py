@@ -336,6 +336,16 @@ def contour_regions(mask: np.ndarray, min_area: float = 0, max_area: Optional[fl
     return found
 
 
+def shifted(region: Region, dx: int, dy: int) -> Region:
+    """``region`` (with contour) moved by ``(dx, dy)`` pixels, in place: a part found in a crop
+    put back in the frame."""
+    region.contour = region.contour + np.array([dx, dy], dtype=region.contour.dtype)
+    region.centroid = (region.centroid[0] + dx, region.centroid[1] + dy)
+    bx, by, bw, bh = region.bbox
+    region.bbox = (bx + dx, by + dy, bw, bh)
+    return region
+
+
 def contour_roi(region: Region) -> np.ndarray:
     """The filled contour of ``region`` over its bounding box (uint8 0/255)."""
     x, y, w, h = region.bbox
