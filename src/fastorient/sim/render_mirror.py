@@ -61,7 +61,7 @@ SCENE_CALLS = frozenset({
     "loadURDF", "loadSDF", "loadMJCF", "loadTexture", "createCollisionShape",
     "createCollisionShapeArray", "createVisualShape", "createVisualShapeArray", "createMultiBody",
     "changeVisualShape", "removeBody", "removeCollisionShape", "removeVisualShape",
-    "resetSimulation"})
+    "resetSimulation", "setAdditionalSearchPath"})
 
 
 class SceneLoggingClient(BulletClient):
