@@ -24,9 +24,9 @@ the runner; everything about time and threads is here, where it is tested withou
   step (e.g. /clock), ``on_state()`` at ``state_rate`` (joint states, tf), ``on_camera()`` at
   ``camera_rate`` while ``camera_wanted()`` (someone listens); all in simulated time.
   ``on_camera`` gets its image with :meth:`render_frame`.
-- **Render thread.** With ``render_thread`` (real time only; lock-step and the GUI render on the
+- **Render process.** With ``render_thread`` (real time only; lock-step and the GUI render on the
   simulation thread) :meth:`render_frame` has the frame rendered by a
-  :class:`~fastorient.sim.render_mirror.RenderMirror` on a second client in its own thread, so
+  :class:`~fastorient.sim.render_mirror.RenderMirror` on a second client in a process of its own, so
   that a slow frame (180-240 ms on Debian 13's Mesa) does not hold up the physics and the state
   hooks; while a frame is being rendered, a due one waits for the next physics step. Should the mirror fail, frames are
   rendered on the simulation thread again.
@@ -101,7 +101,7 @@ class SimRunner(SceneServices):
         clock_epoch: simulated clock at the start (s); None: the wall time now, or 1.0 in
             lock-step (a clock that starts near zero, as /use_sim_time expects).
         driver_options: keyword arguments of :class:`SimDriver` (command_timeout, ...).
-        render_thread: render wrist frames in a thread of their own (see the module docstring;
+        render_thread: render wrist frames in a process of their own (see the module docstring;
             ignored in lock-step and with the GUI).
         should_stop: ``f() -> bool``, polled by the loops (e.g. rospy.is_shutdown).
         log: ``f(message)`` for warnings from the simulation thread (default: logging).
@@ -237,7 +237,7 @@ class SimRunner(SceneServices):
         if self.on_camera is not None and (t + 1e-9 >= self._next_cam or t < self._next_cam - 1.0):
             if self.lag() > 1.0 / self.camera_rate:
                 return  # real time first: a frame waits until the physics has caught up
-            # False: no frame made (the render thread is busy); it is due again at the next step
+            # False: no frame made (the render process is busy); it is due again at the next step
             if self.camera_wanted() and self.on_camera() is not False:
                 self._next_cam = t + 1.0 / self.camera_rate
                 self.frames += 1
@@ -273,8 +273,8 @@ class SimRunner(SceneServices):
     def render_frame(self, deliver: Callable[[np.ndarray], None]) -> bool:
         """The wrist image of the scene now, handed to ``deliver(rgb)`` (HxWx3 uint8).
 
-        On the simulation thread: at once, or -- with the render thread -- later, from that thread.
-        Returns False when no frame was made (the render thread is busy with the last one).
+        On the simulation thread: at once, or -- with the render process -- later, from a thread
+        of the mirror's. Returns False when no frame was made (the process is busy with the last one).
         """
         if self.mirror is not None and self.mirror.failed is None:
             return self.mirror.request(deliver)
