@@ -4,6 +4,7 @@ The "world" is a flat coloured ellipse seen face-on by a pinhole camera; the rea
 detects it in rendered frames and the real ViSP servo drives the camera. Discrete motions finish
 at once (or never, for the timeout test); twists move the camera as in bench/bench_servo.py.
 """
+import dataclasses
 import math
 
 import cv2
@@ -523,3 +524,33 @@ def test_a_missing_camera_pose_holds_the_grasp_until_tf_is_back():
             break
     assert gaps == 13 and {Stage.ORIENT, Stage.GRASP} <= held_in, (gaps, held_in)
     assert sup.result.success, sup.result.reason
+
+
+class LaggingCamera(CameraWorld):
+    """A camera whose frames arrive ``lag`` updates after they were taken (a renderer or a
+    network in between), one new frame per update, stamped when it was taken."""
+
+    def __init__(self, lag, **kwargs):
+        super().__init__(**kwargs)
+        self.lag = lag
+        self.taken = []   # (t, frame) in the order taken
+
+    def observe(self, frame=True, stamp_age=0.0, repeat_seq=False):
+        self.taken.append((self.t, self.render()))
+        obs = super().observe(frame=False)
+        if len(self.taken) <= self.lag:
+            return obs
+        stamp, rgb = self.taken[-1 - self.lag]
+        self.seq += 1
+        return dataclasses.replace(obs, rgb=rgb, frame_seq=self.seq, frame_stamp=stamp)
+
+
+@pytest.mark.parametrize("lag", [0, 1, 2, 4])
+def test_servo_steps_on_frames_taken_after_its_last_twist(lag):
+    # Frames up to 0.4 s late: each servo step waits for a frame that shows its last twist, so
+    # latency slows the servo down but does not make it overshoot or run out of steps.
+    world = LaggingCamera(lag)
+    sup = GraspSupervisor(SupervisorConfig(), FastOrient())
+    run(world, sup, max_steps=1500)
+    assert sup.result.success, sup.result.reason
+    assert sup.result.servo_iterations <= 20, sup.result.servo_iterations

@@ -82,6 +82,18 @@ class ServoConfig:
             raise ValueError(f"ServoConfig.min_depth {self.min_depth} > max_depth {self.max_depth}")
 
 
+def shows_last_twist(frame_stamp: Optional[float], twist_sent: Optional[float]) -> bool:
+    """Whether a frame taken at ``frame_stamp`` may be stepped on, the last servo twist having
+    been sent at ``twist_sent`` (same clock; None: unknown or none sent).
+
+    A frame taken before the last twist was sent (a camera with latency: a slow renderer, a
+    network) shows an error that twist is already correcting: stepping on it again overshoots,
+    and with 0.3-0.4 s of latency the servo runs out of steps. Skipping such frames slows the
+    servo down instead. Without latency every new frame qualifies.
+    """
+    return frame_stamp is None or twist_sent is None or frame_stamp >= twist_sent
+
+
 #: ServoStep.status values that end the stage.
 DONE = ("converged", "good enough", "lost", "not converged")
 

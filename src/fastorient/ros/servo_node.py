@@ -4,7 +4,9 @@ For each wrist frame while enabled: FastOrient.detect (the library, same Params 
 fastorient_node) gives the target's mask, and :class:`fastorient.control.servo_stage.ServoStage`
 -- the SERVO stage of the grasp supervisor, the same code and defaults -- gives the camera twist,
 published on ``camera_twist`` (for arm_bridge_node). The wrist is held (nothing turns about the
-optical axis).
+optical axis). A frame taken before the last twist was sent is skipped
+(:func:`~fastorient.control.servo_stage.shows_last_twist`): with a camera that lags, the servo
+slows down instead of overshooting.
 
 The goal is set on the first frame with a target after enabling, from ``~depth`` (the
 camera-to-target distance when enabled): the target centred and as close as its long axis still
@@ -35,7 +37,7 @@ from std_srvs.srv import SetBool, SetBoolResponse
 
 from fastorient import FastOrient
 from fastorient.control.intrinsics import Intrinsics
-from fastorient.control.servo_stage import ServoConfig, ServoStage
+from fastorient.control.servo_stage import ServoConfig, ServoStage, shows_last_twist
 from fastorient.msg import ServoState
 from fastorient.ros.image_conversion import ImageRejected, image_to_rgb
 from fastorient.ros.node_params import Param, positive, read_params
@@ -75,6 +77,7 @@ class ServoNode:
         self._enabled = False
         self._t_enabled = None
         self._last_fresh = None
+        self._twist_sent = None
         self.twist_pub = rospy.Publisher("camera_twist", TwistStamped, queue_size=1)
         self.state_pub = rospy.Publisher("~state", ServoState, queue_size=5)
         rospy.Subscriber("wrist_camera/camera_info", CameraInfo, self._on_info, queue_size=1)
@@ -97,6 +100,7 @@ class ServoNode:
             self._stage = None
             self._t_enabled = rospy.get_time() if on else None
             self._last_fresh = rospy.get_time() if on else None
+            self._twist_sent = None
         if was or not on:
             self._send_zero()
         if was != on or not on:
@@ -144,6 +148,8 @@ class ServoNode:
             self._send_zero()
             return
         self._last_fresh = now
+        if not shows_last_twist(msg.header.stamp.to_sec(), self._twist_sent):
+            return   # taken before the last twist was sent: that twist is correcting it
         try:
             det = self.detector.detect(rgb)
         except ValueError as err:  # a frame FastOrient refuses (below its minimum size)
@@ -160,6 +166,7 @@ class ServoNode:
             return
         if step.status == "servoing":
             self._send(step.twist)
+            self._twist_sent = rospy.get_time()
             self._publish_state(msg.header, status="servoing", found=True, cmd=step.command, twist=step.twist)
             return
         self._send_zero()

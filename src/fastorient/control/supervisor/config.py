@@ -47,7 +47,9 @@ class SupervisorConfig:
             SERVO stage's (:class:`~fastorient.control.servo_stage.ServoConfig`, same defaults).
         servo_twist_hold: between camera frames the last servo twist is kept until this long
             after its frame was taken (s), then the arm holds still until a new frame comes: a
-            late frame moves the arm for less time.
+            late frame moves the arm for less time. A servo step is taken only on a frame taken
+            after the last twist was sent, so a camera with latency slows the servo down
+            instead of making it overshoot.
         stale_after: a frame older than this is stale (s).
         stale_timeout: no fresh frame for this long aborts (s).
         timeouts: stage -> seconds. ORIENT's clock stops while it waits for camera frames (a

@@ -43,7 +43,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from fastorient.control import grasp_geometry
-from fastorient.control.servo_stage import ServoStage
+from fastorient.control.servo_stage import ServoStage, shows_last_twist
 from fastorient.control.supervisor.config import SupervisorConfig
 from fastorient.control.supervisor.grasp import GraspStages
 from fastorient.control.supervisor.look import LookStages
@@ -128,6 +128,7 @@ class GraspSupervisor(LookStages, GraspStages):
         self._look_after = 0.0           # a look takes frames stamped after this
         self._depth = self.config.default_depth   # camera-to-object distance where ORIENT looks
         self._twist = None               # (last servo twist command, its time)
+        self._twist_sent = None          # when the last new servo twist was sent
         self._lift_from = None           # camera z when LIFT started
         self._verify_t0 = None
         self._info = GraspResult(status=Stage.IDLE, success=False)
@@ -206,10 +207,12 @@ class GraspSupervisor(LookStages, GraspStages):
     def _begin_servo(self, t):
         self._enter(Stage.SERVO, t)
         self.servo_stage = None
-        self._twist = None
+        self._twist = self._twist_sent = None
         return self._hold("servo: waiting for a frame taken after the motion")
 
     def _servo(self, obs, frame, t):
+        if frame is not None and not shows_last_twist(obs.frame_stamp, self._twist_sent):
+            frame = None   # taken before the last twist was sent: that twist is correcting it
         if frame is None:
             if self._twist is not None and t - self._twist[1] <= self.config.servo_twist_hold:
                 return self._twist[0]   # keep moving between frames
@@ -238,6 +241,7 @@ class GraspSupervisor(LookStages, GraspStages):
         # Kept until servo_twist_hold after the frame was taken: a frame that arrives late (a
         # loaded machine) moves the arm for less time, so latency cannot make the loop overshoot.
         self._twist = (cmd, obs.frame_stamp if obs.frame_stamp is not None else t)
+        self._twist_sent = t
         return cmd
 
     # ------------------------------------------------------------------ helpers
