@@ -65,11 +65,30 @@ def timed(fn, frames, repeats):
     return np.array(times) * 1e3
 
 
+def hard_frames(cache: str, improved: FastOrient) -> None:
+    """detect and one HSV conversion, interleaved, on every frame of a holdout cache (the
+    hard cases: their slower steps, the outline and the flood completions, run there)."""
+    from fastorient.eval.holdout.cache import load_cache
+    t_imp, t_hsv = [], []
+    for case in load_cache(cache):
+        t_hsv.append(timed(lambda x: cv2.cvtColor(x, cv2.COLOR_RGB2HSV), [case.rgb], 1)[0])
+        t_imp.append(timed(improved.detect, [case.rgb], 1)[0])
+    if not t_imp:
+        print(f"  no frames in {cache}")
+        return
+    t_imp, t_hsv = np.array(t_imp), np.array(t_hsv)
+    print(f"  hard frames of {cache} (n={len(t_imp)}): detect median {np.median(t_imp):.3f} ms, "
+          f"p95 {np.percentile(t_imp, 95):.3f} ms, max {np.max(t_imp):.3f} ms; HSV median "
+          f"{np.median(t_hsv):.3f} ms; ratio {np.median(t_imp) / np.median(t_hsv):.2f}x")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=24, help="generated frames")
     ap.add_argument("--repeats", type=int, default=20, help="passes over the frames (fast paths)")
     ap.add_argument("--skimage-frames", type=int, default=8, help="frames for the slow port")
+    ap.add_argument("--cache", default=None,
+                    help="a `make holdout` cache directory: also time detect on its hard frames")
     args = ap.parse_args(argv)
     cv2.setNumThreads(1)
     frames = [s.rgb for s in sample_scenes()]
@@ -108,6 +127,8 @@ def main(argv=None) -> int:
     print(f"  ratio detect / one HSV conversion       {med_imp / med_hsv:7.2f}x   (target <= 3x)")
     print(f"  ratio scikit-image port / paper detect  {med_sk / np.median(t_pap):7.1f}x")
     print(f"  detect median {med_imp:.3f} ms             (target < 2 ms)")
+    if args.cache:
+        hard_frames(args.cache, improved)
     # the port and the paper mode implement the same steps: their angles should agree
     agree = []
     for f in frames[:args.skimage_frames]:

@@ -77,7 +77,9 @@ def test_cache_round_trip(tmp_path):
 def test_pools_share_no_source():
     assert not all_texture_sources("holdout") & all_texture_sources("tuning")
     assert not all_mesh_sources("holdout") & all_mesh_sources("tuning")
-    assert all(s.startswith("procedural:") for s in all_texture_sources("tuning"))
+    tuning_files = {s.split(":", 1)[1] for s in all_texture_sources("tuning")}
+    assert not tuning_files & {s.split(":", 1)[1] for s in all_texture_sources("holdout")}
+    assert any(s.startswith("procedural:") for s in all_texture_sources("tuning"))
     for cls in CLASSES:
         for pool, prefixes in (("tuning", ("objects:",)), ("holdout", ("pybullet_data:", "design:"))):
             sc = make_scene(cls, pool, 3, 1)

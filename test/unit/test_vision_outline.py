@@ -60,6 +60,7 @@ def test_a_tube_in_the_boards_gray_is_found_whole_from_its_cap(monkeypatch):
         det = IMPROVED.detect(rgb)
         with monkeypatch.context() as m:
             m.setattr(target, "complete_by_outline", lambda work, region, *a, **k: region)
+            m.setattr(target, "complete_by_flood", lambda work, region, *a, **k: region)
             colour_only = IMPROVED.detect(rgb)
         assert det.found and colour_only.found
         assert _iou(colour_only.mask, mask) < 0.7

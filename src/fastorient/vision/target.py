@@ -15,6 +15,7 @@ import numpy as np
 
 from fastorient.vision import evidence, steps
 from fastorient.vision.evidence import stands_out
+from fastorient.vision.flood import complete_by_flood
 from fastorient.vision.foreground import drop_target_colours, edge_mask
 from fastorient.vision.outline import complete_by_outline
 from fastorient.vision.params import Params
@@ -79,9 +80,12 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
         target = first
     if target is None:
         return None, candidates
-    target = complete_by_outline(work, target, p.border_fraction, close,
-                                 p.pixels(p.max_area_fraction, n_pixels), models)
-    return split_touching(work, target, min_area, size, close), candidates
+    max_area = p.pixels(p.max_area_fraction, n_pixels)
+    whole = complete_by_outline(work, target, p.border_fraction, close, max_area, models)
+    target = split_touching(work, whole, min_area, size, close)
+    # the parts cut off the target are not flooded (the whole is drawn under the target's seed)
+    others = [whole] if target is not whole else []
+    return complete_by_flood(work, target, p.border_fraction, max_area, others), candidates
 
 
 #: A target that reaches the border (its colour left out of the background) may cover up to

@@ -7,8 +7,9 @@ Two pools that share no source (``test_eval_holdout`` checks it):
   meshes of pybullet_data (duck, teddy, bunny scan, mug, lego, jenga, domino, toys, soccer ball,
   torus), plus tools built here from primitives (rods, knives, scissors, forceps, ...; see
   :mod:`fastorient.eval.holdout.designs`);
-- ``tuning``: only the project's own procedural table textures
-  (:func:`fastorient.sim.backgrounds.surface_texture`) and its own objects
+- ``tuning``: the project's own procedural table textures
+  (:func:`fastorient.sim.backgrounds.surface_texture`), photographs of the same packages that the
+  held-out pool does not use, and the project's own objects
   (:data:`fastorient.sim.objects.OBJECTS`), recoloured.
 
 A texture is named by a source id (``"skimage:brick.png"``, ``"procedural:desk"``), a crop
@@ -75,17 +76,27 @@ HOLDOUT_TABLES = {
                  ("skimage:text.png", None, 0.45)],
 }
 
-# The tuning pool: the project's five procedural surfaces, in the same families.
+# The tuning pool: the project's five procedural surfaces, and photographs that the held-out
+# pool never uses (a terrain render and a height map of pybullet_data, and scikit-image's
+# microscopy, fundus and deep-field images), in the same families.
+_TERRAIN = ("pybullet_data:heightmaps/gimp_overlay_out.png", None, 0.6)
+_CLOUDS = ("pybullet_data:heightmaps/wm_height_out.png", None, 0.8)
+_VESSELS = ("skimage:microaneurysms.png", None, 0.4)
+_TISSUE = ("skimage:ihc.png", None, 0.5)
+_STARS = ("skimage:hubble_deep_field.jpg", None, 0.6)
 TUNING_TABLES = {
     "gray": [("procedural:desk", None, 0.5), ("procedural:open_lab", None, 0.5),
-             ("procedural:beige", None, 0.5), ("procedural:dark", None, 0.4)],
+             ("procedural:beige", None, 0.5), ("procedural:dark", None, 0.4),
+             _TERRAIN, _CLOUDS, _VESSELS],
     "bright": [("procedural:white", None, 0.5), ("procedural:beige", None, 0.5),
-               ("procedural:desk", None, 0.5)],
+               ("procedural:desk", None, 0.5), _CLOUDS, _TISSUE, _VESSELS],
     "dark": [("procedural:dark", None, 0.4), ("procedural:desk", None, 0.5),
-             ("procedural:open_lab", None, 0.5)],
+             ("procedural:open_lab", None, 0.5), _TERRAIN, _STARS, _TISSUE],
     "textured": [("procedural:beige", None, 0.5), ("procedural:open_lab", None, 0.5),
                  ("procedural:desk", None, 0.5), ("procedural:white", None, 0.5),
-                 ("procedural:dark", None, 0.4)],
+                 ("procedural:dark", None, 0.4), _TERRAIN, _TISSUE, _STARS,
+                 ("skimage:retina.jpg", (300, 300, 700, 600), 0.6),
+                 ("skimage:astronaut.png", (0, 0, 120, 200), 0.5)],
 }
 
 #: The look each table family is shown with (drawn from these).

@@ -1,0 +1,129 @@
+"""Improved mode's completion of a partly found target by a watershed (issue 14: partial
+detections of smoothly shaded objects in the table's own colour).
+
+A white bar on a white board, lit from above: its flanks are the board's white and the colour cue
+finds the bright ridge along its middle; the flood takes the whole bar. On a board with no
+step around the target's weak ends the floods meet on the noise, and what they would add is
+not taken. A target whose outline is an edge all round is not flooded, and what
+:func:`~fastorient.vision.parts.split_touching` cut off it is not taken back.
+"""
+import math
+
+import cv2
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from fastorient import FastOrient
+from fastorient.vision import flood, steps, target
+from fastorient.vision.axial import axial_difference
+
+IMPROVED = FastOrient()
+H, W = 480, 640
+
+
+def white_bar(seed, board=235.0, rim=215.0, peak=252.0, length=300, width=80):
+    """A shaded bar (cylinder lying on the board, seen from above), its mask and its angle."""
+    rng = np.random.default_rng(seed)
+    angle = rng.uniform(-1.5, 1.5)
+    cx, cy = 320 + rng.uniform(-20, 20), 240 + rng.uniform(-20, 20)
+    yy, xx = np.mgrid[0:H, 0:W].astype(np.float32)
+    u = (xx - cx) * math.cos(angle) - (yy - cy) * math.sin(angle)
+    v = (xx - cx) * math.sin(angle) + (yy - cy) * math.cos(angle)
+    inside = (np.abs(u) <= length / 2) & (np.abs(v) <= width / 2)
+    ridge = np.sqrt(np.clip(1 - (2 * v / width) ** 2, 0, 1))
+    img = np.full((H, W), board, np.float32)
+    img[inside] = (rim + (peak - rim) * ridge)[inside]
+    img += rng.normal(0, 1.5, img.shape)
+    rgb = np.clip(img[..., None] * np.array([1.0, 0.99, 0.97]), 0, 255).astype(np.uint8)
+    return rgb, inside, angle
+
+
+def _iou(det, mask):
+    return (det.mask & mask).sum() / (det.mask | mask).sum() if det.found else 0.0
+
+
+def _without_flood(monkeypatch, rgb):
+    with monkeypatch.context() as m:
+        m.setattr(target, "complete_by_flood", lambda work, region, *a, **k: region)
+        return IMPROVED.detect(rgb)
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_a_white_bar_found_by_its_ridge_is_flooded_whole(monkeypatch, seed):
+    rgb, mask, angle = white_bar(seed)
+    ridge_only = _without_flood(monkeypatch, rgb)
+    det = IMPROVED.detect(rgb)
+    assert ridge_only.found and _iou(ridge_only, mask) < 0.6
+    assert _iou(det, mask) >= 0.75
+    assert abs(math.degrees(axial_difference(det.object_angle, angle))) <= 3
+
+
+def test_floods_meeting_on_noise_add_nothing(monkeypatch):
+    # The bar's ends are 10-25 gray levels off the board: no step all round, and the floods
+    # meet somewhere on the board's noise beyond them.
+    rgb, mask, _ = white_bar(1, board=225.0, rim=190.0, peak=250.0)
+    det = IMPROVED.detect(rgb)
+    assert _iou(det, mask) >= 0.9
+    with monkeypatch.context() as m:
+        m.setattr(flood, "NEW_OUTLINE_OVER_TABLE", 0.0)
+        leaked = IMPROVED.detect(rgb)
+    assert _iou(leaked, mask) < 0.6
+
+
+def _regions(mask):
+    (region,) = steps.contour_regions(mask)
+    return region
+
+
+def _bar_scene():
+    """A 200-level bar on a 100 board (working scale), and its left third as a region."""
+    rng = np.random.default_rng(0)
+    img = np.full((160, 213, 3), 100, np.uint8)
+    cv2.rectangle(img, (50, 60), (160, 100), (200, 200, 200), -1)
+    img = np.clip(img + rng.normal(0, 1.0, img.shape), 0, 255).astype(np.uint8)
+    left = np.zeros((160, 213), np.uint8)
+    cv2.rectangle(left, (50, 60), (85, 100), 255, -1)
+    right = np.zeros((160, 213), np.uint8)
+    cv2.rectangle(right, (86, 60), (160, 100), 255, -1)
+    return img, _regions(left), _regions(right), _regions(cv2.bitwise_or(left, right))
+
+
+def test_a_region_cut_inside_an_object_is_flooded_to_its_outline():
+    img, left, _, whole = _bar_scene()
+    grown = flood.complete_by_flood(img, left, 0.05, 0.5 * img.shape[0] * img.shape[1])
+    assert grown is not left
+    assert abs(grown.area - whole.area) <= 0.05 * whole.area
+
+
+def test_what_was_cut_off_the_target_is_not_taken_back():
+    img, left, right, whole = _bar_scene()
+    max_area = 0.5 * img.shape[0] * img.shape[1]
+    assert flood.complete_by_flood(img, left, 0.05, max_area, others=[right]) is left
+    assert flood.complete_by_flood(img, left, 0.05, max_area, others=[whole]) is left
+
+
+def test_a_target_with_an_edge_all_round_is_left_alone():
+    img, _, _, whole = _bar_scene()
+    assert flood.complete_by_flood(img, whole, 0.05, 1e9) is whole
+
+
+def test_a_flood_larger_than_max_area_is_not_taken():
+    img, left, _, whole = _bar_scene()
+    assert flood.complete_by_flood(img, left, 0.05, 0.9 * whole.area) is left
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2 ** 31 - 1), x=st.integers(10, 150), y=st.integers(10, 100),
+       w=st.integers(4, 50), h=st.integers(4, 50), max_fraction=st.floats(0.05, 1.0))
+def test_any_image_gives_the_target_or_a_larger_region_within_max_area(seed, x, y, w, h, max_fraction):
+    rng = np.random.default_rng(seed)
+    img = rng.integers(0, 256, (160, 213, 3), dtype=np.uint8)
+    if seed % 2:
+        img = cv2.GaussianBlur(img, (0, 0), 3)
+    box = np.zeros((160, 213), np.uint8)
+    cv2.rectangle(box, (x, y), (x + w, y + h), 255, -1)
+    region = _regions(box)
+    max_area = max_fraction * 160 * 213
+    out = flood.complete_by_flood(img, region, 0.05, max_area)
+    assert out is region or (flood.MIN_GROWTH * region.area <= out.area <= max_area)
