@@ -13,10 +13,10 @@ sim_node:
   # seed: 0                   # places the object and the clutter
   # gui: false                # open PyBullet's window
   renderer: auto             # auto | tiny | egl: auto loads the eglRenderer plugin when it draws
-  # render_thread: false     # real time: render the wrist camera on a second PyBullet client
+  # render_thread: true      # real time: render the wrist camera on a second PyBullet client
   #                           #   in its own process, so a slow frame holds up neither the physics
   #                           #   nor joint_states (lock-step and gui render on the sim thread);
-  #                           #   off: the servo does not yet allow for the frames' latency
+  #                           #   false: render on the simulation thread
   # camera_rate: 15.0         # [Hz] wrist camera (simulated time)
   # state_rate: 50.0          # [Hz] joint_states, tf world -> target_object, gripper feedback
   # real_time_factor: 1.0     # simulated s per wall s; 0 = as fast as it goes

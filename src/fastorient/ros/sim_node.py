@@ -63,11 +63,12 @@ slow render on a loaded machine), a due frame waits, so the camera rate drops in
 simulation slowing down. With ``~lockstep`` the physics advances only through the ``step``
 service and /clock is published (set /use_sim_time for the other nodes). One thread owns the
 simulation (PyBullet is not shared between threads): ROS callbacks hand it their work and wait
-for the answer. With ``~render_thread`` (real time only; off by default) the wrist frames are
+for the answer. With ``~render_thread`` (real time only; on by default) the wrist frames are
 rendered on a second client in a process of their own (fastorient.sim.render_mirror): a slow
 frame (180-240 ms with Debian 13's Mesa) then lowers the camera rate but holds up neither the
 physics nor joint_states; the arm moves on while a frame renders, as a real one does, and the
-visual servo does not yet allow for that latency (see the README).
+visual servo steps only on frames taken after its last twist
+(:func:`fastorient.control.servo_stage.shows_last_twist`).
 
 Parameters: :data:`PARAMS` (every one is listed, with its default, in config/sim.yaml).
 """
@@ -125,10 +126,9 @@ PARAMS = {
     "seed": Param(0, int, non_negative, "places the object and the clutter"),
     "gui": Param(False, bool, doc="open PyBullet's window"),
     "renderer": Param("auto", str, _renderer, "auto | tiny | egl"),
-    "render_thread": Param(False, bool, doc="render the wrist camera on a second client in a "
-                                            "process of its own, so that a slow frame does not hold "
-                                            "up the physics and joint_states (real time only; the "
-                                            "servo does not yet allow for the frames' latency)"),
+    "render_thread": Param(True, bool, doc="render the wrist camera on a second client in a "
+                                           "process of its own, so that a slow frame does not hold "
+                                           "up the physics and joint_states (real time only)"),
     "camera_rate": Param(15.0, float, positive, "[Hz] wrist camera (simulated time)"),
     "state_rate": Param(50.0, float, positive, "[Hz] joint_states, tf and gripper feedback"),
     "real_time_factor": Param(1.0, float, non_negative, "simulated s per wall s; 0 = as fast as possible"),
