@@ -71,6 +71,41 @@ def test_floods_meeting_on_noise_add_nothing(monkeypatch):
     assert _iou(leaked, mask) < 0.6
 
 
+def checker_tiles(seed):
+    """A bar of a random colour on two-tone tiles with dark grout (as bench/holdout_check.py's
+    tiles), its mask."""
+    rng = np.random.default_rng(seed)
+    yy, xx = np.mgrid[0:H, 0:W].astype(np.float32)
+    size = rng.uniform(50, 90)
+    a, b = rng.uniform(120, 230, 3), rng.uniform(120, 230, 3)
+    th = rng.uniform(0, math.pi / 2)
+    u = (xx * math.cos(th) + yy * math.sin(th)) / size
+    v = (-xx * math.sin(th) + yy * math.cos(th)) / size
+    checker = ((np.floor(u) + np.floor(v)) % 2)[..., None]
+    img = a * checker + b * (1 - checker)
+    grout = ((np.abs(u - np.round(u)) < 0.03) | (np.abs(v - np.round(v)) < 0.03))[..., None]
+    img = np.where(grout, np.full(3, 90.0), img)
+    mask = np.zeros((H, W), np.uint8)
+    corners = cv2.boxPoints(((320 + rng.uniform(-25, 25), 240 + rng.uniform(-25, 25)), (200, 45),
+                             math.degrees(rng.uniform(-1.5, 1.5))))
+    cv2.fillPoly(mask, [np.round(corners).astype(np.int32)], 255)
+    img[mask > 0] = rng.uniform(40, 220, 3)
+    img += rng.normal(0, 2.5, img.shape)
+    return np.clip(img, 0, 255).astype(np.uint8), mask > 0
+
+
+def test_the_flood_does_not_follow_the_grout_of_tiles(monkeypatch):
+    # The bar's outline is weaker than the grout (the edge cue's threshold is set by it), so it
+    # is flooded; the grout is a step, but no more of one than the border band's own.
+    def whole(n_seeds=10):
+        return sum(_iou(IMPROVED.detect(rgb), mask) >= 0.8
+                   for rgb, mask in map(checker_tiles, range(n_seeds)))
+    assert whole() >= 9
+    with monkeypatch.context() as m:
+        m.setattr(flood, "TABLE_PERCENTILE", 50.0)   # the border's median: the flat tiles
+        assert whole() <= 5
+
+
 def _regions(mask):
     (region,) = steps.contour_regions(mask)
     return region

@@ -35,9 +35,13 @@ MIN_EDGE = 12
 #: The flooded region must be at least this many times the target's area.
 MIN_GROWTH = 1.15
 #: Where the flooded region's outline is new (farther than two pixels from the target's), its
-#: median gradient must be this many times the border band's: on a table without a step in
-#: it the floods meet anywhere (on the camera's noise), and what the target gains there is table.
+#: median gradient must be this many times the border band's :data:`TABLE_PERCENTILE`: on a
+#: table without a step in it the floods meet anywhere (on the camera's noise), and on tiles
+#: along the grout; what the target gains there is table.
 NEW_OUTLINE_OVER_TABLE = 2.0
+#: The border band's gradient percentile that stands for the table (the median let tiles' grout
+#: pass for an outline).
+TABLE_PERCENTILE = 75.0
 
 _SQUARE = np.ones((3, 3), np.uint8)
 _ELLIPSE5 = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
@@ -104,7 +108,7 @@ def complete_by_flood(work: np.ndarray, target: steps.Region, border_fraction: f
     bx, by, bw, bh = best.bbox
     if bx > x + w or by > y + h or bx + bw < x or by + bh < y:
         return target
-    table = _percentile(grad.reshape(-1)[band_index(height, width, band, 1)], 50.0)
+    table = _percentile(grad.reshape(-1)[band_index(height, width, band, 1)], TABLE_PERCENTILE)
     if _new_outline_gradient(grad, best, target) < NEW_OUTLINE_OVER_TABLE * table:
         return target
     return best
