@@ -15,7 +15,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from fastorient import FastOrient
-from fastorient.vision import flood, steps, target
+from fastorient.vision import flood, foreground, steps, target
 from fastorient.vision.axial import axial_difference
 
 IMPROVED = FastOrient()
@@ -162,3 +162,43 @@ def test_any_image_gives_the_target_or_a_larger_region_within_max_area(seed, x, 
     max_area = max_fraction * 160 * 213
     out = flood.complete_by_flood(img, region, 0.05, max_area)
     assert out is region or (flood.MIN_GROWTH * region.area <= out.area <= max_area)
+
+
+def hue_step_on_wood(seed):
+    """Working scale: a pink bar on wavy brown wood of the bar's gray level, and the bar's
+    region."""
+    rng = np.random.default_rng(seed)
+    yy, xx = np.mgrid[0:160, 0:213].astype(np.float32)
+    waves = np.sin(xx / 9.0 + 3.0 * np.sin(yy / 23.0 + rng.uniform(0, 6)))[..., None]
+    img = np.array([160.0, 110.0, 70.0]) * (1.0 + 0.3 * waves)
+    mask = np.zeros((160, 213), np.uint8)
+    corners = cv2.boxPoints(((106 + rng.uniform(-10, 10), 80 + rng.uniform(-10, 10)), (80, 28),
+                             math.degrees(rng.uniform(-1.5, 1.5))))
+    cv2.fillPoly(mask, [np.round(corners).astype(np.int32)], 255)
+    img[mask > 0] = (200.0, 88.0, 130.0)   # gray level 127, the wood's mean 120
+    img += rng.normal(0, 1.5, img.shape)
+    return np.clip(img, 0, 255).astype(np.uint8), _regions(mask)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_hue_step_of_the_tables_brightness_is_an_edge(monkeypatch, seed):
+    img, bar = hue_step_on_wood(seed)
+    inside = steps.contour_roi(bar)
+    # the premise: in the gray level the bar's outline is weaker than the wood's grain
+    assert flood.edge_share(*flood.edge_gradient(img, 0.05), inside, bar.bbox) < flood.MIN_EDGE_SHARE
+    calls = []
+    monkeypatch.setattr(flood.cv2, "watershed", lambda *a: calls.append(a))
+    assert flood.complete_by_flood(img, bar, 0.05, 0.5 * 160 * 213) is bar
+    assert not calls
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2 ** 31 - 1), smooth=st.booleans())
+def test_a_gray_image_has_no_chroma_edge(seed, smooth):
+    rng = np.random.default_rng(seed)
+    gray = rng.integers(0, 256, (60, 80), dtype=np.uint8)
+    if smooth:
+        gray = cv2.GaussianBlur(gray, (0, 0), 2)
+    grad, threshold = flood.chroma_gradient(np.dstack([gray] * 3), 0.05)
+    assert grad.shape == gray.shape and not grad.any()
+    assert threshold == foreground.EDGE_MIN

@@ -6,8 +6,9 @@ flank of a gray tube, the dark band of a bottle. The region found then ends insi
 where nothing in the image changes, and its axis is that part's. A region found whole ends at a
 step in the image all round.
 
-So when much of the target's outline is not on an edge (:data:`MIN_EDGE_SHARE`), the target
-is flooded: OpenCV's watershed, from the target's pixels against the image's border band, over
+So when much of the target's outline is not on an edge (:data:`MIN_EDGE_SHARE`), neither in
+the gray level nor in colour alone (:func:`~fastorient.vision.foreground.chroma_gradient`: a
+pink mug on brown wood of its brightness is whole), the target is flooded: OpenCV's watershed, from the target's pixels against the image's border band, over
 the working image. The two floods meet on the strongest step between them, which is the object's
 silhouette when it stands out more than what lies on the table between it and the border. The
 target becomes the flooded region when it is larger and still within ``max_area``.
@@ -24,7 +25,7 @@ import numpy as np
 
 from fastorient.vision import steps
 from fastorient.vision.background import band_index
-from fastorient.vision.foreground import _percentile, edge_gradient
+from fastorient.vision.foreground import _percentile, chroma_gradient, edge_gradient
 
 #: The target is flooded when less than this share of its outline lies on an edge.
 MIN_EDGE_SHARE = 0.8
@@ -85,8 +86,11 @@ def complete_by_flood(work: np.ndarray, target: steps.Region, border_fraction: f
     n_inside = cv2.countNonZero(inside)
     if n_inside == 0:
         return target
+    # an edge in the gray level, or in colour alone (a hue step of the same brightness)
     grad, threshold = edge_gradient(work, border_fraction)
     if edge_share(grad, threshold, inside, target.bbox) >= MIN_EDGE_SHARE:
+        return target
+    if edge_share(*chroma_gradient(work, border_fraction), inside, target.bbox) >= MIN_EDGE_SHARE:
         return target
     height, width = grad.shape
     band = max(2, int(round(border_fraction * min(height, width))))

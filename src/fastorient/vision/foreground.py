@@ -245,10 +245,34 @@ def edge_gradient(rgb: np.ndarray, border_fraction: float,
     if smooth:
         gray = cv2.blur(gray, (3, 3))
     grad = cv2.morphologyEx(gray, cv2.MORPH_GRADIENT, _SQUARE)
+    return grad, _border_threshold(grad, border_fraction)
+
+
+#: The colour-opponent channels R - G and B - G of an RGB image, offset to mid-gray.
+_OPPONENT = np.array([[1, -1, 0, 128], [0, -1, 1, 128]], np.float32)
+
+
+def chroma_gradient(rgb: np.ndarray, border_fraction: float) -> Tuple[np.ndarray, float]:
+    """:func:`edge_gradient` of colour without brightness: ``(gradient, threshold)``.
+
+    The larger of the 3x3 morphological gradients of the two colour-opponent channels R - G and
+    B - G (3x3 box-smoothed, uint8), and the threshold set by the border's own, as the edge
+    cue's. A step of hue where the gray level hardly changes (a pink mug on brown wood) is an
+    edge here; shading and highlights of a gray, white or black object are not.
+    """
+    opponent = cv2.transform(cv2.blur(rgb, (3, 3)), _OPPONENT)
+    rg, bg = cv2.split(cv2.morphologyEx(opponent, cv2.MORPH_GRADIENT, _SQUARE))
+    grad = cv2.max(rg, bg)
+    return grad, _border_threshold(grad, border_fraction)
+
+
+def _border_threshold(grad: np.ndarray, border_fraction: float) -> float:
+    """:data:`EDGE_FACTOR` times the :data:`EDGE_PERCENTILE` of ``grad`` on the border band
+    (without the outermost pixels, where a 3x3 gradient sees the image's edge), at least
+    :data:`EDGE_MIN`."""
     h, w = grad.shape
-    # the border band without the outermost pixels, where the 3x3 gradient sees the image's edge
     border = grad.reshape(-1)[band_index(h, w, max(2, int(round(border_fraction * min(h, w)))), 1)]
-    return grad, max(EDGE_MIN, EDGE_FACTOR * _percentile(border, EDGE_PERCENTILE))
+    return max(EDGE_MIN, EDGE_FACTOR * _percentile(border, EDGE_PERCENTILE))
 
 
 _SQUARE = np.ones((3, 3), np.uint8)
