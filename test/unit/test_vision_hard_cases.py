@@ -2,11 +2,12 @@
 objects (synthetic frames, no simulator)."""
 import math
 
+import cv2
 import numpy as np
 import pytest
 
 from fastorient import FastOrient
-from fastorient.vision import foreground, parts
+from fastorient.vision import foreground, parts, steps, target
 from fastorient.vision.axial import axial_difference
 from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
 
@@ -147,3 +148,22 @@ def test_split_touching_leaves_one_coloured_regions_alone():
     det = IMPROVED.detect(rgb)
     assert det.found and _iou(det.mask, masks[0]) > 0.85
     assert parts.MIN_CHROMA_DISTANCE > 0
+
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_region_over_the_centre_is_tried_before_a_nearer_centroid(seed):
+    # working scale: a long bar from the centre to the right edge and a small square beside the
+    # centre, both standing out; the square's centroid is the nearer, the bar covers the centre
+    rng = np.random.default_rng(seed)
+    work = np.clip(np.full((160, 213, 3), 150.0) + rng.normal(0, 2.0, (160, 213, 3)), 0, 255)
+    work = work.astype(np.uint8)
+    bar, square = np.zeros((160, 213), np.uint8), np.zeros((160, 213), np.uint8)
+    cv2.rectangle(bar, (96, 74), (212, 85), 255, -1)
+    cv2.rectangle(square, (90, 95), (105, 110), 255, -1)
+    work[bar > 0], work[square > 0] = (200, 40, 40), (40, 60, 200)
+    regions = [steps.contour_regions(m)[0] for m in (square, bar)]
+    size = (213, 160)
+    assert math.dist(regions[0].centroid, (106, 79.5)) < math.dist(regions[1].centroid, (106, 79.5))
+    assert target.nearest_standing_out(work, regions, size, work, 1.0) is regions[1]
+    assert steps.select_target(regions, size) is regions[0]   # paper mode: the centroid

@@ -187,6 +187,27 @@ def test_select_target_nearest_centre():
     assert steps.select_target([], (320, 240)) is None
 
 
+def _region_of(mask):
+    (region,) = steps.contour_regions(mask)
+    return region
+
+
+def test_centre_rank_puts_a_region_covering_the_centre_first():
+    # a long bar from the centre to the right edge (centroid far) and a small square beside
+    # the centre (centroid near): the bar covers the centre
+    bar, square = np.zeros((240, 320), np.uint8), np.zeros((240, 320), np.uint8)
+    cv2.rectangle(bar, (150, 110), (319, 130), 255, -1)
+    cv2.rectangle(square, (120, 140), (135, 155), 255, -1)
+    bar, square = _region_of(bar), _region_of(square)
+    assert math.dist(square.centroid, (159.5, 119.5)) < math.dist(bar.centroid, (159.5, 119.5))
+    assert steps.centre_rank(bar, (320, 240)) < steps.centre_rank(square, (320, 240))
+    # neither covers it: the nearer centroid first, as select_target
+    far = np.zeros((240, 320), np.uint8)
+    cv2.rectangle(far, (250, 10), (300, 40), 255, -1)
+    far = _region_of(far)
+    assert steps.centre_rank(square, (320, 240)) < steps.centre_rank(far, (320, 240))
+
+
 @pytest.mark.parametrize("obj_deg, grip_deg", [(0, 90), (30, -60), (-30, 60), (90, 0), (-89, 1),
                                                (60, -30)])
 def test_gripper_angle_is_perpendicular_and_wrapped(obj_deg, grip_deg):

@@ -375,6 +375,20 @@ def select_target(candidates: Sequence[Region], image_size: Tuple[int, int]) -> 
     return candidates[int(np.argmin(d))]
 
 
+def centre_rank(region: Region, image_size: Tuple[int, int]) -> Tuple[int, float]:
+    """Improved mode's sort key for "nearest the image centre": a region that covers the centre
+    comes first (0, else 1), then the squared distance of its centroid from the centre.
+
+    The object that the camera is pointed at covers the centre. A large object or a crescent
+    that does has its centroid farther away than a small blob beside it; paper mode keeps the
+    centroid alone (:func:`select_target`), and so do the parts of touching objects
+    (:mod:`fastorient.vision.parts`: the one whose centroid is nearest).
+    """
+    cx, cy = (image_size[0] - 1) / 2.0, (image_size[1] - 1) / 2.0
+    covers = cv2.pointPolygonTest(region.contour, (cx, cy), False) >= 0
+    return (0 if covers else 1, (region.centroid[0] - cx) ** 2 + (region.centroid[1] - cy) ** 2)
+
+
 def gripper_angle(object_angle: float) -> float:
     """The gripper axis: perpendicular to the object's long axis, in (-pi/2, pi/2].
 

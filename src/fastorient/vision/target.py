@@ -101,9 +101,9 @@ MAX_TRIES = 3
 
 def nearest_standing_out(work: np.ndarray, candidates, size, rgb: np.ndarray,
                           scale: float) -> Optional[steps.Region]:
-    """The region nearest the image centre, of the first :data:`MAX_TRIES`, that stands out."""
-    cx, cy = (size[0] - 1) / 2.0, (size[1] - 1) / 2.0
-    ranked = sorted(candidates, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)
+    """The region nearest the image centre (:func:`~fastorient.vision.steps.centre_rank`), of
+    the first :data:`MAX_TRIES`, that stands out."""
+    ranked = sorted(candidates, key=lambda r: steps.centre_rank(r, size))
     for region in ranked[:MAX_TRIES]:
         if stands_out_at(work, region, rgb, scale):
             return region
