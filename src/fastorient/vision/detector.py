@@ -17,10 +17,11 @@ Improved mode (default), at a third of the resolution (orientation is scale inva
 
     border background model -> pixels off the background (shadow/highlight tolerant; gray
     parts kept, cast shadows left out) -> open, close -> outer contours (= holes filled) within
-    [min, max] area -> the nearest to the centre, of three, that stands out (else: without the
-    border colours of a target reaching the border; else: the edge cue) -> a colour target
-    completed by the outline around it (:mod:`fastorient.vision.outline`) -> touching objects
-    split -> its second moments -> axial median -> perpendicular; ``is_round`` flag
+    [min, max] area -> the nearest to the centre (one covering it first), of three, that stands
+    out (else: without the border colours of a target reaching the border; else: the edge cue)
+    -> a colour target completed by the outline around it (:mod:`fastorient.vision.outline`)
+    -> touching objects split -> a partly found target flooded (:mod:`fastorient.vision.flood`)
+    -> its second moments -> axial median -> perpendicular; ``is_round`` flag
 
 In improved mode the opening runs before the hole filling, so that thin lines (tile grout, wood
 grain, cables) cannot close rings that the filling would turn into slabs, and the regions larger
