@@ -386,7 +386,7 @@ def centre_rank(region: Region, image_size: Tuple[int, int]) -> Tuple[int, float
     """
     cx, cy = (image_size[0] - 1) / 2.0, (image_size[1] - 1) / 2.0
     x, y, w, h = region.bbox
-    covers = (x <= cx <= x + w and y <= cy <= y + h
+    covers = (region.contour is not None and x <= cx <= x + w and y <= cy <= y + h
               and cv2.pointPolygonTest(region.contour, (cx, cy), False) >= 0)
     return (0 if covers else 1, (region.centroid[0] - cx) ** 2 + (region.centroid[1] - cy) ** 2)
 
