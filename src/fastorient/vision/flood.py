@@ -9,9 +9,10 @@ step in the image all round.
 So when much of the target's outline is not on an edge (:data:`MIN_EDGE_SHARE`), neither in
 the gray level nor in colour alone (:func:`~fastorient.vision.foreground.chroma_gradient`: a
 pink mug on brown wood of its brightness is whole), the target is flooded: OpenCV's watershed,
-from the target's pixels against the image's border band, over the working image. The two floods meet on the strongest step between them, which is the object's
-silhouette when it stands out more than what lies on the table between it and the border. The
-target becomes the flooded region when it is larger and still within ``max_area``.
+from the target's pixels against the image's border band, over the working image. The two
+floods meet on the strongest step between them, which is the object's silhouette when it stands
+out more than what lies on the table between it and the border. The target becomes the flooded
+region when it is larger and still within ``max_area``.
 
 :mod:`fastorient.vision.outline` completes a target whose outline is closed and sharper than
 the table's texture; this step needs neither, and runs after it.
