@@ -12,7 +12,7 @@ setup(
     description="FastOrient: lightweight computer vision for wrist control in assistive grasping",
     packages=find_packages("src"),
     package_dir={"": "src"},
-    package_data={"fastorient": ["py.typed"]},
+    package_data={"fastorient": ["py.typed", "vision/pixel_model.npz"]},
     python_requires=">=3.11",
     # The library (fastorient.FastOrient, fastorient-image) needs only these; the simulator, the
     # gamepad and the eye tracker are extras. catkin_python_setup() ignores them (package.xml

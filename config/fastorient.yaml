@@ -30,6 +30,7 @@
 # chroma_tolerance: 14.0
 # border_percentile: 98.0
 # border_margin: 1.3
+# learned_cue: true            # improved mode: the learned pixel cue's second opinion
 
 # --- the node ---
 # max_age: 0.5                 # [s] frames older than this on arrival are dropped (counted)

@@ -11,7 +11,7 @@ the drive lengths that a loaded machine gave).
 import numpy as np
 import pytest
 
-from fastorient import FastOrient
+from fastorient import FastOrient, Params
 from fastorient.control.supervisor import Command, CommandKind, GraspSupervisor, Stage
 from fastorient.eval.lockstep import LockstepRobot
 from fastorient.eval.trial import default_config, make_world, warm_up_renderer
@@ -24,15 +24,16 @@ def world():
     w.close()
 
 
-def grasp_after_drive(world, scene, twist, ticks, **config):
-    """Drive the camera with a camera-frame twist for ``ticks`` control ticks, then grasp;
-    the supervisor's result, its commands' kinds, and the servo's retargets."""
+def grasp_after_drive(world, scene, twist, ticks, params=None, **config):
+    """Drive the camera with a camera-frame twist for ``ticks`` control ticks, then grasp with
+    FastOrient(``params``); the supervisor's result, its commands' kinds, and the servo's
+    retargets."""
     world.reset(*scene[:3], yaw=scene[3], seed=scene[4])
     warm_up_renderer(world)
     cfg = default_config(world)
     for k, v in config.items():
         setattr(cfg, k, v)
-    sup = GraspSupervisor(cfg, FastOrient())
+    sup = GraspSupervisor(cfg, FastOrient(params))
     robot = LockstepRobot(world)
     drive = Command(CommandKind.TWIST, Stage.ORIENT, twist=np.array(list(twist) + [0.0, 0.0, 0.0]))
     for _ in range(ticks):
@@ -55,8 +56,10 @@ def test_the_phone_is_centred_before_the_turn_and_grasped(world):
     assert res.success and truth.held and truth.lift_height > 0.08, res.reason
     motions = [k for k in kinds if k in (CommandKind.CENTRE, CommandKind.ROTATE_WRIST)]
     assert motions[:2] == [CommandKind.CENTRE, CommandKind.ROTATE_WRIST]
-    # without the centring, the same start loses the phone in SERVO
-    res, kinds, _ = grasp_after_drive(world, scene, twist, 135, centre_before_turn=False)
+    # without the centring, the same start loses the phone in SERVO (with the colour cues alone:
+    # the learned cue also finds the phone where it then lies, at the image border)
+    res, kinds, _ = grasp_after_drive(world, scene, twist, 135, Params(learned_cue=False),
+                                      centre_before_turn=False)
     assert not res.success and "target lost" in res.reason and CommandKind.CENTRE not in kinds
 
 

@@ -14,11 +14,13 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from fastorient import FastOrient
+from fastorient import FastOrient, Params
 from fastorient.vision import flood, foreground, steps, target
 from fastorient.vision.axial import axial_difference
 
-IMPROVED = FastOrient()
+# the colour cues and their completions: the learned cue's second opinion (test_vision_pixels)
+# also finds these bars whole, with or without the flood
+IMPROVED = FastOrient(Params(learned_cue=False))
 H, W = 480, 640
 
 
@@ -45,7 +47,7 @@ def _iou(det, mask):
 
 def _without_flood(monkeypatch, rgb):
     with monkeypatch.context() as m:
-        m.setattr(target, "complete_by_flood", lambda work, region, *a, **k: region)
+        m.setattr(target, "flood", lambda work, region, *a, **k: region)
         return IMPROVED.detect(rgb)
 
 

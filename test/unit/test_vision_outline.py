@@ -12,12 +12,14 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
-from fastorient import FastOrient
+from fastorient import FastOrient, Params
 from fastorient.vision import background, foreground, outline, steps, target
 from fastorient.vision.axial import axial_difference
 from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
 
 IMPROVED = FastOrient()
+#: The colour cues and their completions alone (the learned cue's second opinion left out).
+COLOUR_CUES = FastOrient(Params(learned_cue=False))
 
 
 def _rect(u0, u1, v0, v1):
@@ -57,11 +59,11 @@ def test_a_tube_in_the_boards_gray_is_found_whole_from_its_cap(monkeypatch):
     for seed in range(6):
         rgb, mask = _tube(seed, -11)
         truth, _ = mask_orientation(mask)
-        det = IMPROVED.detect(rgb)
+        det = COLOUR_CUES.detect(rgb)
         with monkeypatch.context() as m:
             m.setattr(target, "complete_by_outline", lambda work, region, *a, **k: region)
-            m.setattr(target, "complete_by_flood", lambda work, region, *a, **k: region)
-            colour_only = IMPROVED.detect(rgb)
+            m.setattr(target, "flood", lambda work, region, *a, **k: region)
+            colour_only = COLOUR_CUES.detect(rgb)
         assert det.found and colour_only.found
         assert _iou(colour_only.mask, mask) < 0.7
         assert _iou(det.mask, mask) >= _iou(colour_only.mask, mask) - 0.01

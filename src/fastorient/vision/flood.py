@@ -66,9 +66,30 @@ def edge_share(grad: np.ndarray, threshold: float, filled: np.ndarray, box) -> f
     return cv2.countNonZero(cv2.bitwise_and(on_edge, ring)) / n_ring
 
 
+def outline_on_edge(work: np.ndarray, target: steps.Region, border_fraction: float) -> bool:
+    """Whether :data:`MIN_EDGE_SHARE` of ``target``'s outline lies on an edge, in the gray level
+    or in colour alone (a hue step of the same brightness: a pink mug on brown wood)."""
+    inside = steps.contour_roi(target)
+    if cv2.countNonZero(inside) == 0:
+        return True
+    grad, threshold = edge_gradient(work, border_fraction)
+    if edge_share(grad, threshold, inside, target.bbox) >= MIN_EDGE_SHARE:
+        return True
+    return edge_share(*chroma_gradient(work, border_fraction), inside, target.bbox) >= MIN_EDGE_SHARE
+
+
 def complete_by_flood(work: np.ndarray, target: steps.Region, border_fraction: float,
                       max_area: float, others: Sequence[steps.Region] = ()) -> steps.Region:
-    """``target``, or the region a watershed from it floods (see the module's docstring).
+    """``target`` when its outline is on an edge (:func:`outline_on_edge`), else
+    :func:`flood` of it (see the module's docstring)."""
+    if outline_on_edge(work, target, border_fraction):
+        return target
+    return flood(work, target, border_fraction, max_area, others)
+
+
+def flood(work: np.ndarray, target: steps.Region, border_fraction: float,
+          max_area: float, others: Sequence[steps.Region] = ()) -> steps.Region:
+    """The region a watershed from ``target`` floods, or ``target`` (see the module's docstring).
 
     Args:
         work: HxWx3 uint8, the working-scale image the target was found in.
@@ -80,19 +101,14 @@ def complete_by_flood(work: np.ndarray, target: steps.Region, border_fraction: f
             cut off it): seeds of the other flood, as the border band is.
 
     Returns:
-        A region with contour in ``work``'s coordinates: ``target`` when its outline is on an
-        edge, or the flooded region is not larger or is larger than ``max_area``.
+        A region with contour in ``work``'s coordinates: ``target`` when the flooded region is
+        not larger, is larger than ``max_area`` or its new outline is not sharper than the table.
     """
     inside = steps.contour_roi(target)
     n_inside = cv2.countNonZero(inside)
     if n_inside == 0:
         return target
-    # an edge in the gray level, or in colour alone (a hue step of the same brightness)
-    grad, threshold = edge_gradient(work, border_fraction)
-    if edge_share(grad, threshold, inside, target.bbox) >= MIN_EDGE_SHARE:
-        return target
-    if edge_share(*chroma_gradient(work, border_fraction), inside, target.bbox) >= MIN_EDGE_SHARE:
-        return target
+    grad, _ = edge_gradient(work, border_fraction)
     height, width = grad.shape
     band = max(2, int(round(border_fraction * min(height, width))))
     markers = np.zeros((height, width), np.int32)
@@ -113,10 +129,18 @@ def complete_by_flood(work: np.ndarray, target: steps.Region, border_fraction: f
     bx, by, bw, bh = best.bbox
     if bx > x + w or by > y + h or bx + bw < x or by + bh < y:
         return target
+    return best if sharp_new_outline(grad, best, target, border_fraction) else target
+
+
+def sharp_new_outline(grad: np.ndarray, grown: steps.Region, target: steps.Region,
+                      border_fraction: float) -> bool:
+    """Whether the outline that ``grown`` adds to ``target`` lies on a step of the image: its
+    median gradient (``grad``, :func:`~fastorient.vision.foreground.edge_gradient`) is at least
+    :data:`NEW_OUTLINE_OVER_TABLE` times the border band's :data:`TABLE_PERCENTILE`."""
+    height, width = grad.shape
+    band = max(2, int(round(border_fraction * min(height, width))))
     table = _percentile(grad.reshape(-1)[band_index(height, width, band, 1)], TABLE_PERCENTILE)
-    if _new_outline_gradient(grad, best, target) < NEW_OUTLINE_OVER_TABLE * table:
-        return target
-    return best
+    return _new_outline_gradient(grad, grown, target) >= NEW_OUTLINE_OVER_TABLE * table
 
 
 def _new_outline_gradient(grad: np.ndarray, grown: steps.Region, target: steps.Region) -> float:

@@ -28,7 +28,7 @@ MIN_COVER = 0.7
 MIN_GROWTH = 1.15
 #: What the outline adds is the target's cast shadow when this share of it is in the table's
 #: colour and darker than the table (under SHADE_RATIO of its brightness), and it hugs the
-#: target (see :func:`_cast_shadow`): the outline of an object and its shadow is closed round
+#: target (see :func:`adds_cast_shadow`): the outline of an object and its shadow is closed round
 #: both.
 SHADOW_SHARE = 0.6
 SHADE_RATIO = 0.97
@@ -96,7 +96,7 @@ def complete_by_outline(work: np.ndarray, target: steps.Region, border_fraction:
         region = cv2.morphologyEx(region, cv2.MORPH_OPEN, _ellipse(k))
         region = cv2.erode(region, _ellipse(INSET))
         grown = _grown(region, (x0, y0), inside, (x - x0, y - y0), n_inside, max_area)
-        if grown is None or _cast_shadow(work[y0:y1, x0:x1], grown, target, (x0, y0), models):
+        if grown is None or adds_cast_shadow(work[y0:y1, x0:x1], grown, target, (x0, y0), models):
             return target
         return grown
     return target
@@ -158,7 +158,7 @@ def _grown(region: np.ndarray, origin, inside: np.ndarray, at, n_inside: int,
     return steps.shifted(best, ox, oy)
 
 
-def _cast_shadow(roi: np.ndarray, grown: steps.Region, target: steps.Region, origin,
+def adds_cast_shadow(roi: np.ndarray, grown: steps.Region, target: steps.Region, origin,
                  models) -> bool:
     """Whether what ``grown`` adds to ``target`` is its cast shadow: mostly table in shade
     (:data:`SHADOW_SHARE` of its pixels under :data:`SHADE_RATIO` of a table colour's

@@ -68,6 +68,8 @@ class Params:
         border_percentile: percentile of the border's own deviations that the background band
             must contain (improved mode, adapts the band to textured floors).
         border_margin: factor applied to that percentile.
+        learned_cue: ask the learned cue (:mod:`fastorient.vision.pixels`) when the colour
+            cues' target does not cover the centre or is not outlined by an edge (improved mode).
     """
 
     mode: str = "improved"
@@ -97,6 +99,7 @@ class Params:
     chroma_tolerance: float = 14.0
     border_percentile: float = 98.0
     border_margin: float = 1.3
+    learned_cue: bool = True
 
     def __post_init__(self) -> None:
         def bad(name: str, why: str) -> ValueError:
@@ -150,6 +153,8 @@ class Params:
             raise bad("border_percentile", "expected a percentile in [50, 100]")
         if not _finite(self.border_margin) or self.border_margin < 1.0:
             raise bad("border_margin", "expected a number >= 1")
+        if not isinstance(self.learned_cue, bool):
+            raise bad("learned_cue", "expected true or false")
 
     @property
     def paper(self) -> bool:

@@ -385,10 +385,16 @@ def centre_rank(region: Region, image_size: Tuple[int, int]) -> Tuple[int, float
     (:mod:`fastorient.vision.parts`: the one whose centroid is nearest).
     """
     cx, cy = (image_size[0] - 1) / 2.0, (image_size[1] - 1) / 2.0
+    first = 0 if covers_centre(region, image_size) else 1
+    return (first, (region.centroid[0] - cx) ** 2 + (region.centroid[1] - cy) ** 2)
+
+
+def covers_centre(region: Region, image_size: Tuple[int, int]) -> bool:
+    """Whether ``region``'s contour holds the image centre (a region without one never does)."""
+    cx, cy = (image_size[0] - 1) / 2.0, (image_size[1] - 1) / 2.0
     x, y, w, h = region.bbox
-    covers = (region.contour is not None and x <= cx <= x + w and y <= cy <= y + h
-              and cv2.pointPolygonTest(region.contour, (cx, cy), False) >= 0)
-    return (0 if covers else 1, (region.centroid[0] - cx) ** 2 + (region.centroid[1] - cy) ** 2)
+    return (region.contour is not None and x <= cx <= x + w and y <= cy <= y + h
+            and cv2.pointPolygonTest(region.contour, (cx, cy), False) >= 0)
 
 
 def gripper_angle(object_angle: float) -> float:

@@ -15,11 +15,12 @@ import numpy as np
 
 from fastorient.vision import evidence, steps
 from fastorient.vision.evidence import stands_out
-from fastorient.vision.flood import complete_by_flood
-from fastorient.vision.foreground import drop_target_colours, edge_mask
-from fastorient.vision.outline import complete_by_outline
+from fastorient.vision.flood import flood, outline_on_edge, sharp_new_outline
+from fastorient.vision.foreground import drop_target_colours, edge_gradient, edge_mask
+from fastorient.vision.outline import adds_cast_shadow, complete_by_outline
 from fastorient.vision.params import Params
 from fastorient.vision.parts import split_touching
+from fastorient.vision.pixels import object_mask
 
 
 def contour_in(region: steps.Region, search: np.ndarray) -> bool:
@@ -79,13 +80,66 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
     if target is None:
         target = first
     if target is None:
-        return None, candidates
+        return second_opinion(p, rgb, work, scale, search, None, models), candidates
     max_area = p.pixels(p.max_area_fraction, n_pixels)
     whole = complete_by_outline(work, target, p.border_fraction, close, max_area, models)
     target = split_touching(work, whole, min_area, size, close)
-    # the parts cut off the target are not flooded (the whole is drawn under the target's seed)
-    others = [whole] if target is not whole else []
-    return complete_by_flood(work, target, p.border_fraction, max_area, others), candidates
+    if outline_on_edge(work, target, p.border_fraction):
+        if steps.covers_centre(target, size) or near_centre(target, size):
+            return target, candidates
+    else:
+        # the parts cut off the target are not flooded (the whole is drawn under the target's seed)
+        others = [whole] if target is not whole else []
+        target = flood(work, target, p.border_fraction, max_area, others)
+    return second_opinion(p, rgb, work, scale, search, target, models), candidates
+
+
+#: The learned cue's target replaces the colour cues' when less than this share of the colour
+#: target's pixels are "object" to it (the colour cues found texture or a shadow) ...
+MIN_OBJECT_SHARE = 0.7
+#: ... or when it holds this share of the colour target and is this many times larger (the
+#: colour cues found a part of it), unless what it adds is the target's cast shadow or its new
+#: outline is not a step in the image (the flood's rule, :func:`~fastorient.vision.flood.sharp_new_outline`).
+PART_SHARE = 0.9
+PART_GROWTH = 1.3
+
+
+def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
+                   search: Optional[np.ndarray], target: Optional[steps.Region],
+                   models=()) -> Optional[steps.Region]:
+    """``target``, or the learned cue's (:mod:`fastorient.vision.pixels`) target when the colour
+    cues found none, or one that is mostly table or a part to the learned cue (see
+    :data:`MIN_OBJECT_SHARE`). Asked when the colour cues' target does not cover the image
+    centre or its outline is not on an edge; ``p.learned_cue`` False: ``target``."""
+    if not p.learned_cue:
+        return target
+    h, w = work.shape[:2]
+    size = (w, h)
+    min_area = p.pixels(p.min_area_fraction, h * w)
+    objects = object_mask(work, p.border_fraction)
+    found = steps.contour_regions(objects, min_area, p.pixels(LARGE_AREA_FRACTION, h * w))
+    if search is not None:
+        found = [r for r in found if contour_in(r, search)]
+    learned = nearest_standing_out(work, found, size, rgb, scale)
+    if learned is None:
+        return target
+    learned = split_touching(work, learned, min_area, size, p.kernel(p.close_kernel, scale))
+    if target is None:
+        return learned
+    x, y, bw, bh = target.bbox
+    inside = steps.contour_roi(target)
+    n_inside = max(1, cv2.countNonZero(inside))
+    if cv2.countNonZero(cv2.bitwise_and(objects[y:y + bh, x:x + bw], inside)) < MIN_OBJECT_SHARE * n_inside:
+        return learned
+    if learned.area > PART_GROWTH * target.area:
+        drawn = np.zeros((h, w), np.uint8)
+        cv2.drawContours(drawn, [learned.contour], -1, 255, thickness=cv2.FILLED)
+        if (cv2.countNonZero(cv2.bitwise_and(drawn[y:y + bh, x:x + bw], inside)) >= PART_SHARE * n_inside
+                and not adds_cast_shadow(work, learned, target, (0, 0), models)
+                and sharp_new_outline(edge_gradient(work, p.border_fraction)[0], learned, target,
+                                      p.border_fraction)):
+            return learned
+    return target
 
 
 #: A target that reaches the border (its colour left out of the background) may cover up to

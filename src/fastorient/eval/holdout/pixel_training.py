@@ -1,0 +1,121 @@
+"""Training of the learned cue's pixel model (:mod:`fastorient.vision.pixels`) on the tuning pool.
+
+Only the project's own scenes:
+
+- the ``tuning`` pool (its procedural tables, its objects), at a seed other than the one the
+  tuning results are reported on, so that those results stay a check the model did not see;
+  frames that show no table (``covers_view``) are left out;
+- the generator of the unit tests and the benchmark (:mod:`fastorient.vision.synthetic`) at
+  seeds from :data:`SYNTHETIC_SEED` on, which no test and no benchmark uses, and empty tables of
+  each of its backgrounds (so that a table with nothing on it is table).
+
+Each frame gives :data:`PIXELS_PER_FRAME` object pixels (the target and every other object: the
+cue tells objects from the table, the target is chosen after) and as many table pixels, drawn
+at random. The network is OpenCV's ``cv2.ml.ANN_MLP`` (RPROP, symmetric sigmoid), seeded.
+
+    make pixel-model          # python bench/train_pixel_model.py
+"""
+from __future__ import annotations
+
+from typing import Iterable, Sequence, Tuple
+
+import cv2
+import numpy as np
+
+from fastorient.vision.pixels import PixelModel, pixel_features
+
+#: The training scenes: the tuning pool at this seed (the tuning report uses seed 0).
+TRAINING_SEED = 1
+TRAINING_CASES_PER_CLASS = 120
+PIXELS_PER_FRAME = 300
+HIDDEN = (32, 16)
+ITERATIONS = 300
+#: Classes left out of training: no table in view.
+LEFT_OUT = ("covers_view",)
+#: Generated scenes (:func:`fastorient.vision.synthetic.random_scene`) from this seed on, and
+#: empty tables per background.
+SYNTHETIC_SEED = 200_000
+SYNTHETIC_SCENES = 600
+EMPTY_PER_BACKGROUND = 10
+
+
+def working_image(rgb: np.ndarray) -> np.ndarray:
+    """The improved mode's working image of a frame (what the detector gives the cue)."""
+    from fastorient import FastOrient
+    return FastOrient()._working_image(rgb)[0]
+
+
+def frame_samples(rgb: np.ndarray, objects: np.ndarray, border_fraction: float,
+                  rng: np.random.Generator, n: int = PIXELS_PER_FRAME) -> Tuple[np.ndarray, np.ndarray]:
+    """``(X, y)`` of one frame: up to ``n`` object and ``n`` table pixels (y: 1 object, 0 table)
+    at the working scale; ``objects`` is the HxW bool mask of every object at full size."""
+    work = working_image(rgb)
+    h, w = work.shape[:2]
+    x = pixel_features(work, border_fraction).reshape(h * w, -1)
+    small = cv2.resize(objects.astype(np.float32), (w, h), interpolation=cv2.INTER_AREA) > 0.5
+    y = small.reshape(-1)
+    take = [rng.choice(idx, min(n, idx.size), replace=False)
+            for idx in (np.flatnonzero(y), np.flatnonzero(~y)) if idx.size]
+    take = np.concatenate(take)
+    return x[take], y[take].astype(np.float32)
+
+
+def training_set(cases: Iterable, border_fraction: float, seed: int = 0):
+    """Stack :func:`frame_samples` of every case (``fastorient.eval.holdout`` Cases) of the
+    tuning pool; raises ValueError on a case of another pool."""
+    rng = np.random.default_rng(seed)
+    xs, ys = [], []
+    for case in cases:
+        if case.meta.get("pool") != "tuning":
+            raise ValueError(f"case {case.meta.get('id')} is not from the tuning pool")
+        if case.cls in LEFT_OUT:
+            continue
+        x, y = frame_samples(case.rgb, case.target | case.other, border_fraction, rng)
+        xs.append(x)
+        ys.append(y)
+    if not xs:
+        raise ValueError("no training frames")
+    return np.concatenate(xs), np.concatenate(ys)
+
+
+def synthetic_set(border_fraction: float, n_scenes: int = SYNTHETIC_SCENES,
+                  n_empty: int = EMPTY_PER_BACKGROUND, seed: int = 0):
+    """``(X, y)`` of generated scenes and empty tables (see the module's docstring)."""
+    from fastorient.vision import synthetic
+    rng = np.random.default_rng(seed)
+    xs, ys = [], []
+    for i in range(n_scenes):
+        scene = synthetic.random_scene(SYNTHETIC_SEED + i)
+        objects = np.zeros(scene.rgb.shape[:2], bool)
+        for obj in scene.objects:
+            objects |= obj.mask.astype(bool)
+        x, y = frame_samples(scene.rgb, objects, border_fraction, rng)
+        xs.append(x)
+        ys.append(y)
+    for name in synthetic.BACKGROUNDS:
+        for i in range(n_empty):
+            table_rng = np.random.default_rng(SYNTHETIC_SEED + 1000 * (1 + synthetic.BACKGROUNDS.index(name)) + i)
+            rgb, _ = synthetic.render([], synthetic.make_background(name, table_rng), table_rng, noise=2.0)
+            x, y = frame_samples(rgb, np.zeros(rgb.shape[:2], bool), border_fraction, rng)
+            xs.append(x)
+            ys.append(y)
+    return np.concatenate(xs), np.concatenate(ys)
+
+
+def train(x: np.ndarray, y: np.ndarray, hidden: Sequence[int] = HIDDEN,
+          iterations: int = ITERATIONS, seed: int = 0) -> PixelModel:
+    """Fit the network (targets -1 table, +1 object) and return its :class:`PixelModel`."""
+    cv2.setRNGSeed(seed)
+    ann = cv2.ml.ANN_MLP_create()
+    ann.setLayerSizes(np.array([x.shape[1], *hidden, 1], np.int32))
+    ann.setActivationFunction(cv2.ml.ANN_MLP_SIGMOID_SYM, 1.0, 1.0)
+    ann.setTrainMethod(cv2.ml.ANN_MLP_RPROP)
+    ann.setTermCriteria((cv2.TERM_CRITERIA_MAX_ITER + cv2.TERM_CRITERIA_EPS, iterations, 1e-5))
+    target = (2.0 * y - 1.0).reshape(-1, 1).astype(np.float32)
+    ann.train(np.ascontiguousarray(x, np.float32), cv2.ml.ROW_SAMPLE, target)
+    return PixelModel.from_ann(ann)
+
+
+def accuracy(model: PixelModel, x: np.ndarray, y: np.ndarray) -> float:
+    """The share of samples the model classifies right."""
+    return float(((model.decision(x) > 0) == (y > 0.5)).mean())
