@@ -5,6 +5,7 @@
 #   make bench, make bench-ros, make evaluate, make holdout, make pictures: figures
 #   make bench-teleop   a scripted user, automatic wrist control on vs off (50 seeded scenes)
 #   make bench-gaze   gaze teleoperation: 50 seeded scenes of 2-3 objects, the simulated user looks at one
+#   make pixel-model   train the learned cue's pixel model on the tuning pool (src/fastorient/vision/pixel_model.npz)
 #   make fuzz    10,000 malformed and adversarial images through a running fastorient_node
 #   make check-install   a new catkin workspace with /usr/bin/python3, its install space run
 #   make check-multi-machine   the two-computer recipe on two loopback addresses
@@ -45,7 +46,7 @@ CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/* srv/* acti
 # devel space cannot answer for the system).
 SYSTEM_CONTROL_MSGS = $(shell env -i $(SYSPY) -c 'import control_msgs.msg' >/dev/null 2>&1 && echo yes)
 
-.PHONY: help setup apt venv build demo test check-install check-multi-machine test-unit test-ros bench bench-ros bench-teleop bench-gaze evaluate holdout pictures fuzz clean
+.PHONY: help setup apt venv build demo test check-install check-multi-machine test-unit test-ros bench bench-ros bench-teleop bench-gaze evaluate holdout pixel-model pictures fuzz clean
 
 help:
 	@sed -n 's/^#   //p' $(lastword $(MAKEFILE_LIST))
@@ -130,6 +131,11 @@ holdout: setup
 	$(IN_ROS) python bench/holdout_check.py
 	$(IN_ROS) python bench/compare_modes.py
 	$(IN_ROS) python bench/holdout.py --pool holdout --mode both --n-per-class 60 --workers 2 --out $(OUT)/holdout --cache $(OUT)/holdout/cache
+
+# The learned cue's model: the tuning pool at seed 1 (rendered into OUT/pixel_training) and
+# generated scenes; about 10 minutes on 2 cores. The held-out pool is never read.
+pixel-model: setup
+	$(IN_ROS) python bench/train_pixel_model.py --cache $(OUT)/pixel_training --workers 2
 
 pictures: setup
 	$(IN_ROS) python -m fastorient.cli.pictures --out docs/images

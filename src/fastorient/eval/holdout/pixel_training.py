@@ -11,7 +11,7 @@ Only the project's own scenes:
 
 Each frame gives :data:`PIXELS_PER_FRAME` object pixels (the target and every other object: the
 cue tells objects from the table, the target is chosen after) and as many table pixels, drawn
-at random. The network is OpenCV's ``cv2.ml.ANN_MLP`` (RPROP, symmetric sigmoid), seeded.
+at random, a third of each along the objects' outlines. The network is OpenCV's ``cv2.ml.ANN_MLP`` (RPROP, symmetric sigmoid), seeded.
 
     make pixel-model          # python bench/train_pixel_model.py
 """
@@ -28,6 +28,10 @@ from fastorient.vision.pixels import PixelModel, pixel_features
 TRAINING_SEED = 1
 TRAINING_CASES_PER_CLASS = 120
 PIXELS_PER_FRAME = 300
+#: This share of them lies within :data:`OUTLINE_BAND` pixels of an object's outline.
+NEAR_OUTLINE_SHARE = 1.0 / 3.0
+OUTLINE_BAND = 3
+_OUTLINE_KERNEL = np.ones((2 * OUTLINE_BAND + 1, 2 * OUTLINE_BAND + 1), np.uint8)
 HIDDEN = (32, 16)
 ITERATIONS = 300
 #: Classes left out of training: no table in view.
@@ -36,7 +40,7 @@ LEFT_OUT = ("covers_view",)
 #: empty tables per background.
 SYNTHETIC_SEED = 200_000
 SYNTHETIC_SCENES = 600
-EMPTY_PER_BACKGROUND = 10
+EMPTY_PER_BACKGROUND = 40
 
 
 def working_image(rgb: np.ndarray) -> np.ndarray:
@@ -54,9 +58,17 @@ def frame_samples(rgb: np.ndarray, objects: np.ndarray, border_fraction: float,
     x = pixel_features(work, border_fraction).reshape(h * w, -1)
     small = cv2.resize(objects.astype(np.float32), (w, h), interpolation=cv2.INTER_AREA) > 0.5
     y = small.reshape(-1)
-    take = [rng.choice(idx, min(n, idx.size), replace=False)
-            for idx in (np.flatnonzero(y), np.flatnonzero(~y)) if idx.size]
-    take = np.concatenate(take)
+    # a share of each side's pixels from along the outlines, where the cue has to be sharp
+    grown = cv2.dilate(small.astype(np.uint8), _OUTLINE_KERNEL) > 0
+    shrunk = cv2.erode(small.astype(np.uint8), _OUTLINE_KERNEL) > 0
+    near = (grown & ~shrunk).reshape(-1)
+    take = []
+    for side in (y, ~y):
+        n_near = int(round(NEAR_OUTLINE_SHARE * n))
+        for idx, k in ((np.flatnonzero(side & near), n_near), (np.flatnonzero(side & ~near), n - n_near)):
+            if idx.size:
+                take.append(rng.choice(idx, min(k, idx.size), replace=False))
+    take = np.concatenate(take) if take else np.zeros(0, int)
     return x[take], y[take].astype(np.float32)
 
 

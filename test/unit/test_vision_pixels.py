@@ -1,0 +1,146 @@
+"""The learned cue (issue 14): its features, its model's weights and file, when the detector
+asks it, and what it finds where the colour cues find a part.
+"""
+import math
+
+import cv2
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from fastorient import FastOrient, Params
+from fastorient.eval.holdout import pixel_training
+from fastorient.vision import pixels, target
+from fastorient.vision.axial import axial_difference
+from fastorient.vision.synthetic import random_scene
+
+from test_vision_flood import white_bar
+
+IMPROVED = FastOrient()
+COLOUR_CUES = FastOrient(Params(learned_cue=False))
+
+
+def _iou(det, mask):
+    return (det.mask & mask).sum() / (det.mask | mask).sum() if det.found else 0.0
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), h=st.integers(16, 90), w=st.integers(16, 120),
+       flat=st.booleans(), stride=st.sampled_from([1, 2]))
+def test_features_of_any_image_are_finite_and_bounded(seed, h, w, flat, stride):
+    rng = np.random.default_rng(seed)
+    img = (np.full((h, w, 3), rng.integers(0, 256, 3)) if flat
+           else rng.integers(0, 256, (h, w, 3))).astype(np.uint8)
+    f = pixels.pixel_features(img, 0.05, stride)
+    assert f.shape == (len(range(0, h, stride)), len(range(0, w, stride)), len(pixels.FEATURES))
+    assert f.dtype == np.float32 and np.isfinite(f).all() and np.abs(f).max() <= 30.0
+
+
+def test_the_exported_weights_give_opencvs_outputs(tmp_path):
+    rng = np.random.default_rng(0)
+    x = rng.normal(0, 1, (400, len(pixels.FEATURES))).astype(np.float32)
+    y = (x[:, 0] + 0.5 * x[:, 3] > 0).astype(np.float32)
+    cv2.setRNGSeed(0)
+    ann = cv2.ml.ANN_MLP_create()
+    ann.setLayerSizes(np.array([x.shape[1], 6, 1], np.int32))
+    ann.setActivationFunction(cv2.ml.ANN_MLP_SIGMOID_SYM, 1.0, 1.0)
+    ann.setTrainMethod(cv2.ml.ANN_MLP_RPROP)
+    ann.setTermCriteria((cv2.TERM_CRITERIA_MAX_ITER, 30, 0))
+    ann.train(x, cv2.ml.ROW_SAMPLE, (2 * y - 1).reshape(-1, 1))
+    model = pixels.PixelModel.from_ann(ann)
+    _, expected = ann.predict(x)
+    np.testing.assert_allclose(model.decision(x), expected[:, 0], atol=1e-4)
+    model.save(tmp_path / "m.npz")
+    np.testing.assert_array_equal(pixels.PixelModel.load(tmp_path / "m.npz").decision(x),
+                                  model.decision(x))
+
+
+def test_a_model_of_other_features_is_refused():
+    m = pixels.default_model()
+    with pytest.raises(ValueError, match="make pixel-model"):
+        pixels.PixelModel(m.in_scale, m.in_shift, m.layers, m.out_scale, m.out_shift,
+                          features=pixels.FEATURES[:-1] + ("other",))
+
+
+def test_the_shipped_model_tells_an_object_from_its_table():
+    scene = random_scene(4242, background="wood", kind="rectangle", shadow=False,
+                         n_distractors=0)
+    work, _ = IMPROVED._working_image(scene.rgb)
+    objects = pixels.object_mask(work, 0.05) > 0
+    truth = cv2.resize(scene.objects[scene.target].mask.astype(np.uint8), objects.shape[::-1],
+                       interpolation=cv2.INTER_NEAREST) > 0
+    assert (objects & truth).sum() / (objects | truth).sum() >= 0.7
+
+
+def _asked(monkeypatch, detector, rgb):
+    calls = []
+    real = target.object_mask
+    monkeypatch.setattr(target, "object_mask", lambda *a, **k: calls.append(1) or real(*a, **k))
+    return detector.detect(rgb), len(calls)
+
+
+def test_a_target_over_the_centre_with_an_edge_all_round_is_not_second_guessed(monkeypatch):
+    scene = random_scene(7, background="beige", kind="pen", shadow=False, n_distractors=0,
+                         grayscale=False)
+    det, asked = _asked(monkeypatch, IMPROVED, scene.rgb)
+    assert det.found and asked == 0
+
+
+def test_paper_mode_and_the_switch_leave_the_learned_cue_out(monkeypatch):
+    rgb, _, _ = white_bar(3)   # the colour cue finds its ridge: a doubtful target
+    assert _asked(monkeypatch, IMPROVED, rgb)[1] == 1
+    assert _asked(monkeypatch, COLOUR_CUES, rgb)[1] == 0
+    assert _asked(monkeypatch, FastOrient(Params(mode="paper")), rgb)[1] == 0
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_a_white_bar_found_by_its_ridge_is_found_whole_by_the_learned_cue(monkeypatch, seed):
+    # white on white: the colour cue finds the bright ridge; with the flood and the outline
+    # completion left out, the learned cue's second opinion takes the whole bar
+    rgb, mask, angle = white_bar(seed)
+    monkeypatch.setattr(target, "flood", lambda work, region, *a, **k: region)
+    monkeypatch.setattr(target, "complete_by_outline", lambda work, region, *a, **k: region)
+    ridge = COLOUR_CUES.detect(rgb)
+    det = IMPROVED.detect(rgb)
+    assert ridge.found and _iou(ridge, mask) < 0.6
+    assert _iou(det, mask) >= 0.75
+    assert abs(math.degrees(axial_difference(det.object_angle, angle))) <= 3
+
+
+def test_a_part_grown_into_table_without_a_step_is_not_taken(monkeypatch):
+    # the rule of the flood: what the learned region adds must end on a step of the image
+    rgb, mask, _ = white_bar(3)
+    monkeypatch.setattr(target, "flood", lambda work, region, *a, **k: region)
+    monkeypatch.setattr(target, "complete_by_outline", lambda work, region, *a, **k: region)
+    monkeypatch.setattr(target, "sharp_new_outline", lambda *a: False)
+    assert _iou(IMPROVED.detect(rgb), mask) < 0.6
+
+
+def test_training_reads_the_tuning_pool_only():
+    class Case:
+        cls = "gray_on_gray"
+        meta = {"id": "holdout-gray_on_gray-0-0000", "pool": "holdout"}
+    with pytest.raises(ValueError, match="tuning pool"):
+        pixel_training.training_set([Case()], 0.05)
+
+
+def test_training_separates_a_learnable_table_from_its_objects():
+    """A few generated scenes, a small network: the pixels it was fitted on come out right."""
+    rng = np.random.default_rng(0)
+    xs, ys = [], []
+    for i in range(6):
+        scene = random_scene(300 + i, background="beige", shadow=False, grayscale=False)
+        objects = np.zeros(scene.rgb.shape[:2], bool)
+        for obj in scene.objects:
+            objects |= obj.mask
+        x, y = pixel_training.frame_samples(scene.rgb, objects, 0.05, rng, n=150)
+        assert 0.3 <= y.mean() <= 0.7
+        assert len(y) <= 300
+        xs.append(x)
+        ys.append(y)
+    x, y = np.concatenate(xs), np.concatenate(ys)
+    model = pixel_training.train(x, y, hidden=(8,), iterations=60)
+    assert pixel_training.accuracy(model, x, y) >= 0.9
+    # seeded: the same data give the same weights (make pixel-model is reproducible)
+    again = pixel_training.train(x, y, hidden=(8,), iterations=60)
+    np.testing.assert_array_equal(again.decision(x[:500]), model.decision(x[:500]))
