@@ -144,3 +144,16 @@ def test_training_separates_a_learnable_table_from_its_objects():
     # seeded: the same data give the same weights (make pixel-model is reproducible)
     again = pixel_training.train(x, y, hidden=(8,), iterations=60)
     np.testing.assert_array_equal(again.decision(x[:500]), model.decision(x[:500]))
+
+
+def test_a_missing_model_warns_and_the_detector_goes_on_without_the_cue(monkeypatch, tmp_path):
+    rgb, mask, _ = white_bar(3)
+    monkeypatch.setattr(pixels, "MODEL_PATH", str(tmp_path / "none.npz"))
+    pixels.default_model.cache_clear()
+    try:
+        with pytest.warns(RuntimeWarning, match="learned cue is off"):
+            det = IMPROVED.detect(rgb)
+        assert det.found   # the colour cues' target, as with the cue off
+        assert _iou(det, mask) == pytest.approx(_iou(COLOUR_CUES.detect(rgb), mask))
+    finally:
+        pixels.default_model.cache_clear()

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import functools
 import os
+import warnings
 from typing import Optional, Sequence
 
 import cv2
@@ -178,17 +179,27 @@ class PixelModel:
 
 @functools.lru_cache(maxsize=1)
 def default_model() -> Optional[PixelModel]:
-    """The shipped model (:data:`MODEL_PATH`), loaded once."""
-    return PixelModel.load(MODEL_PATH)
+    """The shipped model (:data:`MODEL_PATH`), loaded once; None, with a warning, when it is
+    missing or unreadable (the detector then goes on without the learned cue)."""
+    try:
+        return PixelModel.load(MODEL_PATH)
+    except (OSError, ValueError, KeyError) as err:
+        warnings.warn(f"fastorient: the learned cue is off, its model {MODEL_PATH} could not be "
+                      f"read ({err}); `make pixel-model` writes it", RuntimeWarning, stacklevel=2)
+        return None
 
 
 _SQUARE = np.ones((3, 3), np.uint8)
 
 
 def object_mask(work: np.ndarray, border_fraction: float,
-                model: Optional[PixelModel] = None) -> np.ndarray:
-    """The pixels the model calls "object" (uint8 0/255), opened and closed by 3x3."""
-    values = (model or default_model()).object_map(work, border_fraction)
+                model: Optional[PixelModel] = None) -> Optional[np.ndarray]:
+    """The pixels the model (default: :func:`default_model`) calls "object" (uint8 0/255),
+    opened and closed by 3x3; None when there is no model."""
+    model = model or default_model()
+    if model is None:
+        return None
+    values = model.object_map(work, border_fraction)
     mask = cv2.compare(values, 0.0, cv2.CMP_GT)
     mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, _SQUARE)
     return cv2.morphologyEx(mask, cv2.MORPH_CLOSE, _SQUARE)

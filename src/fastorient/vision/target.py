@@ -117,6 +117,8 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     size = (w, h)
     min_area = p.pixels(p.min_area_fraction, h * w)
     objects = object_mask(work, p.border_fraction)
+    if objects is None:  # no model (warned once)
+        return target
     found = steps.contour_regions(objects, min_area, p.pixels(LARGE_AREA_FRACTION, h * w))
     if search is not None:
         found = [r for r in found if contour_in(r, search)]
