@@ -66,7 +66,7 @@ def test_the_shipped_model_tells_an_object_from_its_table():
     scene = random_scene(4242, background="wood", kind="rectangle", shadow=False,
                          n_distractors=0)
     work, _ = IMPROVED._working_image(scene.rgb)
-    objects = pixels.object_mask(work, 0.05) > 0
+    objects = pixels.object_mask(pixels.object_values(work, 0.05)) > 0
     truth = cv2.resize(scene.objects[scene.target].mask.astype(np.uint8), objects.shape[::-1],
                        interpolation=cv2.INTER_NEAREST) > 0
     assert (objects & truth).sum() / (objects | truth).sum() >= 0.7
@@ -74,8 +74,8 @@ def test_the_shipped_model_tells_an_object_from_its_table():
 
 def _asked(monkeypatch, detector, rgb):
     calls = []
-    real = target.object_mask
-    monkeypatch.setattr(target, "object_mask", lambda *a, **k: calls.append(1) or real(*a, **k))
+    real = target.object_values
+    monkeypatch.setattr(target, "object_values", lambda *a, **k: calls.append(1) or real(*a, **k))
     return detector.detect(rgb), len(calls)
 
 
@@ -107,12 +107,15 @@ def test_a_white_bar_found_by_its_ridge_is_found_whole_by_the_learned_cue(monkey
     assert abs(math.degrees(axial_difference(det.object_angle, angle))) <= 3
 
 
-def test_a_part_grown_into_table_without_a_step_is_not_taken(monkeypatch):
-    # the rule of the flood: what the learned region adds must end on a step of the image
+def test_a_part_grown_without_a_step_is_taken_only_when_the_cue_is_sure(monkeypatch):
+    # the rule of the flood: what the learned region adds must end on a step of the image,
+    # unless the cue is sure of it (its mean decision there, SURE_ADDED)
     rgb, mask, _ = white_bar(3)
     monkeypatch.setattr(target, "flood", lambda work, region, *a, **k: region)
     monkeypatch.setattr(target, "complete_by_outline", lambda work, region, *a, **k: region)
     monkeypatch.setattr(target, "sharp_new_outline", lambda *a: False)
+    assert _iou(IMPROVED.detect(rgb), mask) >= 0.75
+    monkeypatch.setattr(target, "SURE_ADDED", 2.0)   # beyond the decision's range: never sure
     assert _iou(IMPROVED.detect(rgb), mask) < 0.6
 
 

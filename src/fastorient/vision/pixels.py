@@ -192,14 +192,17 @@ def default_model() -> Optional[PixelModel]:
 _SQUARE = np.ones((3, 3), np.uint8)
 
 
-def object_mask(work: np.ndarray, border_fraction: float,
-                model: Optional[PixelModel] = None) -> Optional[np.ndarray]:
-    """The pixels the model (default: :func:`default_model`) calls "object" (uint8 0/255),
-    opened and closed by 3x3; None when there is no model."""
+def object_values(work: np.ndarray, border_fraction: float,
+                  model: Optional[PixelModel] = None) -> Optional[np.ndarray]:
+    """The model's (default: :func:`default_model`) decision for every pixel of ``work``
+    (HxW float32, > 0 = object); None when there is no model."""
     model = model or default_model()
-    if model is None:
-        return None
-    values = model.object_map(work, border_fraction)
+    return None if model is None else model.object_map(work, border_fraction)
+
+
+def object_mask(values: np.ndarray) -> np.ndarray:
+    """The pixels of a decision map (:func:`object_values`) that are "object" (uint8 0/255),
+    opened and closed by 3x3."""
     mask = cv2.compare(values, 0.0, cv2.CMP_GT)
     mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, _SQUARE)
     return cv2.morphologyEx(mask, cv2.MORPH_CLOSE, _SQUARE)

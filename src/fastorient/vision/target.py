@@ -20,7 +20,7 @@ from fastorient.vision.foreground import drop_target_colours, edge_gradient, edg
 from fastorient.vision.outline import adds_cast_shadow, complete_by_outline
 from fastorient.vision.params import Params
 from fastorient.vision.parts import split_touching
-from fastorient.vision.pixels import object_mask
+from fastorient.vision.pixels import object_mask, object_values
 
 
 def contour_in(region: steps.Region, search: np.ndarray) -> bool:
@@ -98,10 +98,13 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
 #: target's pixels are "object" to it (the colour cues found texture or a shadow) ...
 MIN_OBJECT_SHARE = 0.7
 #: ... or when it holds this share of the colour target and is this many times larger (the
-#: colour cues found a part of it), unless what it adds is the target's cast shadow or its new
-#: outline is not a step in the image (the flood's rule, :func:`~fastorient.vision.flood.sharp_new_outline`).
+#: colour cues found a part of it), when the cue is sure of what it adds (its mean decision
+#: there at least SURE_ADDED, of about +-1.05), or else what it adds is not the target's cast
+#: shadow and its new outline is a step in the image (the flood's rule,
+#: :func:`~fastorient.vision.flood.sharp_new_outline`).
 PART_SHARE = 0.9
 PART_GROWTH = 1.3
+SURE_ADDED = 0.5
 
 
 def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
@@ -116,9 +119,10 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     h, w = work.shape[:2]
     size = (w, h)
     min_area = p.pixels(p.min_area_fraction, h * w)
-    objects = object_mask(work, p.border_fraction)
-    if objects is None:  # no model (warned once)
+    values = object_values(work, p.border_fraction)
+    if values is None:  # no model (warned once)
         return target
+    objects = object_mask(values)
     found = steps.contour_regions(objects, min_area, p.pixels(LARGE_AREA_FRACTION, h * w))
     if search is not None:
         found = [r for r in found if contour_in(r, search)]
@@ -133,15 +137,20 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     n_inside = max(1, cv2.countNonZero(inside))
     if cv2.countNonZero(cv2.bitwise_and(objects[y:y + bh, x:x + bw], inside)) < MIN_OBJECT_SHARE * n_inside:
         return learned
-    if learned.area > PART_GROWTH * target.area:
-        drawn = np.zeros((h, w), np.uint8)
-        cv2.drawContours(drawn, [learned.contour], -1, 255, thickness=cv2.FILLED)
-        if (cv2.countNonZero(cv2.bitwise_and(drawn[y:y + bh, x:x + bw], inside)) >= PART_SHARE * n_inside
-                and not adds_cast_shadow(work, learned, target, (0, 0), models)
-                and sharp_new_outline(edge_gradient(work, p.border_fraction)[0], learned, target,
-                                      p.border_fraction)):
-            return learned
-    return target
+    if learned.area <= PART_GROWTH * target.area:
+        return target
+    drawn = np.zeros((h, w), np.uint8)
+    cv2.drawContours(drawn, [learned.contour], -1, 255, thickness=cv2.FILLED)
+    if cv2.countNonZero(cv2.bitwise_and(drawn[y:y + bh, x:x + bw], inside)) < PART_SHARE * n_inside:
+        return target
+    added = drawn
+    added[y:y + bh, x:x + bw] = cv2.bitwise_and(added[y:y + bh, x:x + bw], cv2.bitwise_not(inside))
+    if cv2.mean(values, added)[0] >= SURE_ADDED:
+        return learned
+    if adds_cast_shadow(work, learned, target, (0, 0), models):
+        return target
+    grad = edge_gradient(work, p.border_fraction)[0]
+    return learned if sharp_new_outline(grad, learned, target, p.border_fraction) else target
 
 
 #: A target that reaches the border (its colour left out of the background) may cover up to
