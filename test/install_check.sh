@@ -28,6 +28,8 @@ for f in "$WS"/install/lib/fastorient/*; do
   [ "$(head -1 "$f")" = "#!/usr/bin/python3" ] || { echo "$f starts with $(head -1 "$f")"; exit 1; }
 done
 echo "== installed nodes start /usr/bin/python3"
+find "$WS/install" -name pixel_model.npz | grep -q . || { echo "the learned cue's model (pixel_model.npz) is not installed"; exit 1; }
+echo "== the learned cue's model is installed"
 
 # Run from the install space only: move the sources and the devel space away first, and put a
 # python3 that cannot start first on PATH (the nodes must not depend on which python3 that is).
