@@ -163,6 +163,9 @@ def test_ros_values_are_converted_to_field_types():
     assert p.mode == "paper" and p.dark_gray_range == (90, 130) and p.paint_colour == (1, 2, 3)
     assert p.work_scale == 0.75 and p.open_kernel == 3 and isinstance(p.min_area_fraction, float)
     assert params_from({"work_scale": 0}).work_scale is None
+    for value, switch in ((False, False), ("false", False), ("Off", False), (0, False),
+                          (True, True), ("true", True), (1, True)):
+        assert params_from({"learned_cue": value}).learned_cue is switch
 
 
 @pytest.mark.parametrize("values, name", [
@@ -171,6 +174,8 @@ def test_ros_values_are_converted_to_field_types():
     ({"paint_colour": "1, 2, x"}, "paint_colour"),
     ({"dark_gray_range": "130, 95"}, "dark_gray_range"),
     ({"open_kernel": 2.5}, "open_kernel"),
+    ({"learned_cue": "maybe"}, "learned_cue"),
+    ({"learned_cue": 2}, "learned_cue"),
 ])
 def test_bad_ros_values_name_the_field(values, name):
     with pytest.raises(ValueError, match=name):

@@ -42,6 +42,22 @@ def _parse_tuple(name, value, length):
     return ints
 
 
+def _parse_bool(name, value):
+    """A switch from the parameter server: a bool, 0 or 1, or true/false/yes/no/on/off (any case;
+    a launch file's ``type="str"`` or a string given on the command line)."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, (int, float)) and value in (0, 1):
+        return bool(value)
+    if isinstance(value, str) and value.strip().lower() in _BOOL_WORDS:
+        return _BOOL_WORDS[value.strip().lower()]
+    raise ValueError(f"Params.{name} = {value!r}: expected true or false")
+
+
+_BOOL_WORDS = {"true": True, "false": False, "yes": True, "no": False, "on": True, "off": False,
+               "1": True, "0": False}
+
+
 def to_field_value(name, value, default):
     """Convert one ROS-side value to the type Params expects for ``name``.
 
@@ -63,7 +79,7 @@ def to_field_value(name, value, default):
     if isinstance(default, tuple):
         return _parse_tuple(name, value, len(default))
     if isinstance(default, bool):
-        return bool(value)
+        return _parse_bool(name, value)
     if isinstance(default, float) and isinstance(value, (int, float)) and not isinstance(value, bool):
         return float(value)
     if isinstance(default, int) and isinstance(value, float) and value.is_integer():
