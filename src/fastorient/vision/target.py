@@ -3,7 +3,9 @@
 Split out of :mod:`fastorient.vision.detector`: :func:`improved_target` tries the colour mask,
 the colour mask without the colours of a target reaching the border, and the edge cue, and
 takes the region nearest the image centre that stands out (:func:`stands_out_at`, the evidence
-rule at the scale it was set); touching objects are then split (:mod:`fastorient.vision.parts`).
+rule at the scale it was set); touching objects are then split (:mod:`fastorient.vision.parts`),
+a partly found target is flooded (:mod:`fastorient.vision.flood`), and a doubtful one is put to
+the learned cue (:func:`second_opinion`, :mod:`fastorient.vision.pixels`).
 """
 from __future__ import annotations
 
@@ -46,7 +48,10 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
 
     A target of a colour cue is then completed by the outline around it
     (:func:`~fastorient.vision.outline.complete_by_outline`: a banded or two-tone object whose
-    other parts are in the table's colours), unless what the outline adds is its cast shadow.
+    other parts are in the table's colours), unless what the outline adds is its cast shadow,
+    split when it is touching objects, and flooded when its outline is not on an edge
+    (:mod:`fastorient.vision.flood`). When there is no target, or it is off the centre or not
+    outlined by an edge, the learned cue is asked (:func:`second_opinion`).
     """
     p = params
     n_pixels = mask.shape[0] * mask.shape[1]
@@ -112,8 +117,9 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
                    models=()) -> Optional[steps.Region]:
     """``target``, or the learned cue's (:mod:`fastorient.vision.pixels`) target when the colour
     cues found none, or one that is mostly table or a part to the learned cue (see
-    :data:`MIN_OBJECT_SHARE`). Asked when the colour cues' target does not cover the image
-    centre or its outline is not on an edge; ``p.learned_cue`` False: ``target``."""
+    :data:`MIN_OBJECT_SHARE`). Asked when the colour cues found no target, or one that neither
+    covers nor is near the image centre, or whose outline is not on an edge
+    (:func:`~fastorient.vision.flood.outline_on_edge`); ``p.learned_cue`` False: ``target``."""
     if not p.learned_cue:
         return target
     h, w = work.shape[:2]
@@ -143,7 +149,7 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     cv2.drawContours(drawn, [learned.contour], -1, 255, thickness=cv2.FILLED)
     if cv2.countNonZero(cv2.bitwise_and(drawn[y:y + bh, x:x + bw], inside)) < PART_SHARE * n_inside:
         return target
-    added = drawn
+    added = drawn  # the learned region less the colour target
     added[y:y + bh, x:x + bw] = cv2.bitwise_and(added[y:y + bh, x:x + bw], cv2.bitwise_not(inside))
     if cv2.mean(values, added)[0] >= SURE_ADDED:
         return learned
