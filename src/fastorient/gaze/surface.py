@@ -34,7 +34,7 @@ def homography(src, dst) -> np.ndarray:
         scale = max(float(np.ptp(pts, axis=0).max()), 1e-12) ** 2
         for i in range(4):
             p0, p1, p2 = pts[i], pts[(i + 1) % 4], pts[(i + 2) % 4]
-            if abs(float(np.cross(p1 - p0, p2 - p0))) < 1e-9 * scale:
+            if abs(_cross2(p1 - p0, p2 - p0)) < 1e-9 * scale:
                 raise ValueError("degenerate corners: three of them lie on a line")
     a, b = [], []
     for (x, y), (u, v) in zip(src, dst):
@@ -109,9 +109,9 @@ class SurfaceMap:
         self.origin = c[0] - np.dot(c[0] - centre, normal) * normal
         self.normal, self.e1, self.e2 = normal, e1, e2
         quad = np.column_stack([(c - self.origin) @ e1, (c - self.origin) @ e2])
-        turns = [float(np.cross(quad[(i + 1) % 4] - quad[i], quad[(i + 2) % 4] - quad[(i + 1) % 4]))
+        turns = [_cross2(quad[(i + 1) % 4] - quad[i], quad[(i + 2) % 4] - quad[(i + 1) % 4])
                  for i in range(4)]
-        area = 0.5 * float(sum(np.cross(quad[i], quad[(i + 1) % 4]) for i in range(4)))
+        area = 0.5 * sum(_cross2(quad[i], quad[(i + 1) % 4]) for i in range(4))
         if not all(t > 0 for t in turns):
             raise ValueError("surface corners must form a convex quadrilateral in the order bottom-left, "
                              "bottom-right, top-right, top-left (counter-clockwise seen from above)")
@@ -137,3 +137,9 @@ class SurfaceMap:
 
 
 __all__ = ["SurfaceMap", "homography", "apply_homography", "corners_from", "UNIT_SQUARE"]
+
+
+def _cross2(a, b) -> float:
+    """The z component of the cross product of two 2-D vectors (NumPy 2 deprecates
+    ``np.cross`` of 2-D vectors)."""
+    return float(a[0] * b[1] - a[1] * b[0])
