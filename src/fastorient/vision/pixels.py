@@ -126,7 +126,7 @@ class PixelModel:
                  features: Sequence[str] = FEATURES) -> None:
         self.in_scale = np.asarray(in_scale, np.float32)
         self.in_shift = np.asarray(in_shift, np.float32)
-        self.layers = [(np.asarray(wb[0], np.float32), np.asarray(wb[1], np.float32)) for wb in layers]
+        self.layers = [(np.asarray(w, np.float32), np.asarray(b, np.float32)) for w, b in layers]
         self.out_scale, self.out_shift = float(out_scale), float(out_shift)
         self.features = tuple(features)
         if self.features != FEATURES:

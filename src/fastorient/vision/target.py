@@ -141,7 +141,8 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     x, y, bw, bh = target.bbox
     inside = steps.contour_roi(target)
     n_inside = max(1, cv2.countNonZero(inside))
-    if cv2.countNonZero(cv2.bitwise_and(objects[y:y + bh, x:x + bw], inside)) < MIN_OBJECT_SHARE * n_inside:
+    n_object = cv2.countNonZero(cv2.bitwise_and(objects[y:y + bh, x:x + bw], inside))
+    if n_object < MIN_OBJECT_SHARE * n_inside:
         return learned
     if learned.area <= PART_GROWTH * target.area:
         return target

@@ -11,7 +11,8 @@ Only the project's own scenes:
 
 Each frame gives :data:`PIXELS_PER_FRAME` object pixels (the target and every other object: the
 cue tells objects from the table, the target is chosen after) and as many table pixels, drawn
-at random, a third of each along the objects' outlines. The network is OpenCV's ``cv2.ml.ANN_MLP`` (RPROP, symmetric sigmoid), seeded.
+at random, a third of each along the objects' outlines. The network is OpenCV's
+``cv2.ml.ANN_MLP`` (RPROP, symmetric sigmoid), seeded.
 
     make pixel-model          # python bench/train_pixel_model.py
 """
@@ -62,10 +63,11 @@ def frame_samples(rgb: np.ndarray, objects: np.ndarray, border_fraction: float,
     grown = cv2.dilate(small.astype(np.uint8), _OUTLINE_KERNEL) > 0
     shrunk = cv2.erode(small.astype(np.uint8), _OUTLINE_KERNEL) > 0
     near = (grown & ~shrunk).reshape(-1)
+    n_near = int(round(NEAR_OUTLINE_SHARE * n))
     take = []
     for side in (y, ~y):
-        n_near = int(round(NEAR_OUTLINE_SHARE * n))
-        for idx, k in ((np.flatnonzero(side & near), n_near), (np.flatnonzero(side & ~near), n - n_near)):
+        for idx, k in ((np.flatnonzero(side & near), n_near),
+                       (np.flatnonzero(side & ~near), n - n_near)):
             if idx.size:
                 take.append(rng.choice(idx, min(k, idx.size), replace=False))
     take = np.concatenate(take) if take else np.zeros(0, int)
@@ -104,10 +106,11 @@ def synthetic_set(border_fraction: float, n_scenes: int = SYNTHETIC_SCENES,
         x, y = frame_samples(scene.rgb, objects, border_fraction, rng)
         xs.append(x)
         ys.append(y)
-    for name in synthetic.BACKGROUNDS:
+    for b, name in enumerate(synthetic.BACKGROUNDS):
         for i in range(n_empty):
-            table_rng = np.random.default_rng(SYNTHETIC_SEED + 1000 * (1 + synthetic.BACKGROUNDS.index(name)) + i)
-            rgb, _ = synthetic.render([], synthetic.make_background(name, table_rng), table_rng, noise=2.0)
+            table_rng = np.random.default_rng(SYNTHETIC_SEED + 1000 * (1 + b) + i)
+            table = synthetic.make_background(name, table_rng)
+            rgb, _ = synthetic.render([], table, table_rng, noise=2.0)
             x, y = frame_samples(rgb, np.zeros(rgb.shape[:2], bool), border_fraction, rng)
             xs.append(x)
             ys.append(y)
