@@ -7,7 +7,7 @@ past the data -- and valid rgb8/bgr8 frames, padded rows included, come out unch
 from types import SimpleNamespace
 
 import numpy as np
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 
 from fastorient.ros.image_conversion import SUPPORTED_ENCODINGS, ImageRejected, image_to_rgb
@@ -64,9 +64,11 @@ def test_valid_frames_round_trip_and_truncated_ones_are_rejected(pixels, pad, en
 
 
 @settings(max_examples=100, deadline=None)
-@given(values=st.lists(st.integers(-300, 600), min_size=1, max_size=48))
+@given(values=st.integers(1, 16).flatmap(
+    lambda n: st.lists(st.integers(-300, 600), min_size=3 * n, max_size=3 * n)))
 def test_data_given_as_a_list_of_ints_is_checked(values):
-    assume(len(values) % 3 == 0)
+    # whole pixels by construction: an assume() on the length rejected two lists in three, and
+    # hypothesis's filter health check failed the test now and then
     msg = SimpleNamespace(height=1, width=len(values) // 3, step=len(values), encoding="rgb8", data=values)
     try:
         rgb = image_to_rgb(msg)

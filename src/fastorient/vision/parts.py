@@ -7,7 +7,8 @@ object) and the two parts do not line up: the parts of one two-coloured object (
 handle and shaft, scissors' rings and blades, a knife's handle and blade) lie along one axis,
 two touching objects do not. A part enclosed by the other (a label, a logo) is never split off.
 The part nearest the image centre is then the target. Touching objects of one colour are cut
-by their outline instead (:mod:`fastorient.vision.cut`).
+by their outline instead (:mod:`fastorient.vision.cut`), and a thin tool at the centre that
+neither parts from a thicker object is opened off it (:mod:`fastorient.vision.thin`).
 """
 from __future__ import annotations
 
@@ -19,6 +20,7 @@ import numpy as np
 
 from fastorient.vision import steps
 from fastorient.vision.cut import cut_touching
+from fastorient.vision.thin import thin_part
 
 #: Two chromaticities closer than this (rg chromaticity, times 255) are one colour.
 MIN_CHROMA_DISTANCE = 40.0
@@ -103,7 +105,9 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
         return target
     split = _split_by_colour(work, target, min_area, image_size, open_kernel)
     if split is None:  # one colour: by its outline
-        return cut_touching(target, min_area, image_size, _line_up)
+        split = cut_touching(target, min_area, image_size, _line_up)
+    if split is target:  # a thin tool against a box
+        return thin_part(target, min_area, image_size, _line_up)
     return split
 
 

@@ -1,0 +1,127 @@
+"""A thin tool at the centre against a thicker object (fastorient.vision.thin; masks and
+synthetic frames)."""
+import math
+
+import cv2
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from fastorient import FastOrient
+from fastorient.vision import steps, thin
+from fastorient.vision.axial import axial_difference
+from fastorient.vision.parts import _line_up
+from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
+
+IMPROVED = FastOrient()
+SIZE = (320, 240)  # (width, height) of the mask images; the centre is (159.5, 119.5)
+
+
+def _bar(mask, p, q, width):
+    cv2.line(mask, tuple(int(v) for v in p), tuple(int(v) for v in q), 255, width)
+    return mask
+
+
+def _box_and_tool(angle_deg=40.0, width=8):
+    """A box left of the centre and a thin tool from its right side through the centre."""
+    box = np.zeros(SIZE[::-1], np.uint8)
+    box[70:170, 20:130] = 255
+    tool = np.zeros_like(box)
+    a = math.radians(angle_deg)
+    start = np.array([128.0, 125.0])
+    _bar(tool, start, start + 170 * np.array([math.cos(a), -math.sin(a)]), width)
+    return box, tool
+
+
+def _region(mask):
+    return max(steps.contour_regions(mask, 10), key=lambda r: r.area)
+
+
+def _iou(a, b):
+    return (a & b).sum() / max(1, (a | b).sum())
+
+
+def _filled(region, shape):
+    out = np.zeros(shape, np.uint8)
+    cv2.drawContours(out, [region.contour], -1, 255, cv2.FILLED)
+    return out > 0
+
+
+@pytest.mark.parametrize("angle", [20.0, 40.0, 60.0])
+def test_the_tool_at_the_centre_is_cut_from_the_box(angle):
+    box, tool = _box_and_tool(angle)
+    union = _region(cv2.bitwise_or(box, tool))
+    # the tool passes through the centre
+    cx, cy = 159, 119
+    ys, xs = np.nonzero(tool)
+    assert np.hypot(xs - cx, ys - cy).min() < 25
+    part = thin.thin_part(union, 30, SIZE, _line_up)
+    assert part is not union
+    assert _iou(_filled(part, box.shape), tool > 0) > 0.7
+    assert (_filled(part, box.shape) & (box > 0)).sum() < 0.1 * part.area
+
+
+def test_the_box_at_the_centre_is_kept_whole():
+    box, tool = _box_and_tool()
+    # the same objects moved so that the box holds the centre
+    shift = np.float32([[1, 0, 80], [0, 1, 0]])
+    box, tool = (cv2.warpAffine(m, shift, SIZE, flags=cv2.INTER_NEAREST) for m in (box, tool))
+    union = _region(cv2.bitwise_or(box, tool))
+    assert box[119, 159]
+    assert thin.thin_part(union, 30, SIZE, _line_up) is union
+
+
+def test_a_side_face_along_a_box_is_not_a_tool():
+    """A box's lit top and its side face, with a dark slit between them: the face lies along the
+    top's whole side."""
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    mask[60:112, 40:280] = 255
+    mask[112:114, 45:275] = 0   # the slit, open at neither end
+    mask[114:124, 40:280] = 255
+    union = _region(mask)
+    centre = (SIZE[0], 2 * 118 + 1)  # an image whose centre is on the face
+    assert thin.thin_part(union, 30, centre, _line_up) is union
+
+
+def test_a_spoon_handle_and_bowl_line_up():
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    cv2.circle(mask, (60, 120), 45, 255, -1)
+    _bar(mask, (100, 120), (300, 120), 10)
+    union = _region(mask)
+    assert thin.thin_part(union, 30, SIZE, _line_up) is union
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 319), st.integers(0, 239)), min_size=3, max_size=12),
+       st.integers(0, 319), st.integers(0, 239))
+def test_one_convex_object_is_never_cut(points, cx, cy):
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    hull = cv2.convexHull(np.array(points, np.int32))
+    cv2.fillConvexPoly(mask, hull, 255)
+    found = steps.contour_regions(mask, 50)
+    if not found:
+        return
+    union = max(found, key=lambda r: r.area)
+    assert thin.thin_part(union, 50, (2 * cx + 1, 2 * cy + 1), _line_up) is union
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_gray_toothbrush_against_a_box_is_found(seed):
+    """The gray toothbrush at the centre against a box of nearly its gray: one colour, and the
+    outline pinches in on one side only."""
+    rng = np.random.default_rng(seed)
+    angle = rng.uniform(0.3, 0.9)
+    gray = (128, 130, 132)
+    brush = ObjectSpec("toothbrush", (320, 240), angle, [(np.array(
+        [[-70, -7], [130, -7], [130, 7], [-70, 7]], float), gray)])
+    # the box's right side against the brush's end (u = -70)
+    start = (320 - 70 * math.cos(angle), 240 + 70 * math.sin(angle))
+    box = ObjectSpec("box", (start[0] + 3 - 90, start[1] + rng.uniform(-30, 30)), 0.0,
+                     [(np.array([[-90, -70], [90, -70], [90, 70], [-90, 70]], float), (138, 138, 140))])
+    rgb, masks = render([brush, box], make_background(("white", "beige")[seed % 2], rng), rng)
+    assert (cv2.dilate(masks[0].astype(np.uint8), np.ones((5, 5), np.uint8)) & masks[1]).any()
+    truth, _ = mask_orientation(masks[0])
+    det = IMPROVED.detect(rgb)
+    assert det.found
+    assert abs(math.degrees(axial_difference(det.object_angle, truth))) <= 10
+    assert _iou(det.mask, masks[0]) > 0.6
