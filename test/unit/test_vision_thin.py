@@ -91,6 +91,17 @@ def test_a_spoon_handle_and_bowl_line_up():
     assert thin.thin_part(union, 30, SIZE, _line_up) is union
 
 
+def test_scissors_blades_and_their_two_rings_are_one_object():
+    """Steel scissors: neither ring lies on the blades' axis, but the pair does."""
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    for dy in (-26, 26):
+        cv2.circle(mask, (60, 120 + dy), 24, 255, -1)
+    pts = np.array([[70, 115], [300, 117], [300, 123], [70, 125]], np.int32)
+    cv2.fillConvexPoly(mask, pts, 255)
+    union = _region(mask)
+    assert thin.thin_part(union, 30, SIZE, _line_up) is union
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 319), st.integers(0, 239)), min_size=3, max_size=12),
        st.integers(0, 319), st.integers(0, 239))

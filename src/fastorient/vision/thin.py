@@ -12,8 +12,9 @@ is the target when
   is thin too, near its outline);
 - it is long and thin (:data:`MIN_ELONGATION`): a tool, not the corner of a box that the
   opening rounded off;
-- it does not line up with the thick part (``line_up`` from :mod:`fastorient.vision.parts`):
-  a spoon's handle and bowl, or a screwdriver's shaft and handle, are one object;
+- it does not line up with a thick part, or with all of them taken as one (``line_up`` from
+  :mod:`fastorient.vision.parts`): a spoon's handle and bowl, a screwdriver's shaft and handle,
+  or the blades and the two rings of scissors are one object;
 - and it does not lie along the thick part's side (:data:`MAX_CONTACT`): a box's side face,
   seen beside its top, is thin too.
 
@@ -87,8 +88,8 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
     part = _nearest(parts, px, py)
     if part.elongation < MIN_ELONGATION:
         return target
-    if any(line_up(part, t) for t in thick_parts):
-        return target
+    if any(line_up(part, t) for t in thick_parts + [_whole(thick)]):
+        return target  # a handle, a bowl, or a pair of rings (scissors, forceps)
     if _contact(part, thick, int(radius) + CONTACT_GAP) > MAX_CONTACT:
         return target  # along the thick part's side: a box's side face, not a tool against it
     return steps.shifted(part, x, y)
@@ -101,6 +102,15 @@ def _contact(part: steps.Region, thick: np.ndarray, gap: int) -> float:
     n = cv2.countNonZero(drawn)
     near = cv2.dilate(thick, np.ones((2 * gap + 1, 2 * gap + 1), np.uint8))
     return cv2.countNonZero(cv2.bitwise_and(drawn, near)) / n if n else 1.0
+
+
+def _whole(mask: np.ndarray) -> steps.Region:
+    """All of ``mask`` as one region (its shape from its moments): two rings as one."""
+    m = cv2.moments(mask, binaryImage=True)
+    orientation, major, minor = steps.shape_from_moments(m)
+    return steps.Region(label=0, area=int(m["m00"]), centroid=(m["m10"] / m["m00"], m["m01"] / m["m00"]),
+                        bbox=tuple(int(v) for v in cv2.boundingRect(mask)), orientation=orientation,
+                        major_axis=major, minor_axis=minor)
 
 
 def _nearest(parts, px: int, py: int) -> steps.Region:
