@@ -21,20 +21,15 @@ from typing import List, Optional, Sequence, Tuple
 import cv2
 import numpy as np
 
+from fastorient.vision.shapes import ELONGATED_KINDS, KINDS, Part, rect_pts, shape_parts  # noqa: F401
 from fastorient.vision.steps import shape_from_moments
+from fastorient.vision.tables import BACKGROUNDS, make_background, smooth_noise  # noqa: F401
 
-BACKGROUNDS = ("beige", "white", "dark", "desk", "wood", "cluttered")
-KINDS = ("ellipse", "rectangle", "banana", "mug", "pen", "disc")
-ELONGATED_KINDS = ("ellipse", "rectangle", "banana", "mug", "pen")
 
 #: Saturated object colours (RGB) and grayscale ones.
 COLOURS = ((200, 40, 40), (40, 90, 200), (30, 150, 60), (230, 200, 40), (230, 120, 30),
            (140, 50, 160), (20, 160, 170), (210, 70, 130))
 GRAYS = ((15, 15, 15), (60, 60, 62), (125, 125, 125), (200, 200, 198), (245, 245, 245))
-
-# A part: an (N, 2) polygon in object coordinates (u along the long axis, v across, pixels)
-# and its RGB colour.
-Part = Tuple[np.ndarray, Tuple[int, int, int]]
 
 _SHIFT = 4  # sub-pixel bits for cv2.fillPoly
 
@@ -100,140 +95,6 @@ class ObjectSpec:
     highlight: float = 0.0            # 0 = none; else peak whitening of a specular spot
     grayscale: bool = False
     extra: dict = field(default_factory=dict)
-
-
-# --------------------------------------------------------------------------- shapes
-def _ellipse_pts(a: float, b: float, n: int = 96, du: float = 0.0, dv: float = 0.0) -> np.ndarray:
-    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
-    return np.stack([du + a * np.cos(t), dv + b * np.sin(t)], axis=1)
-
-
-def _rect_pts(length: float, width: float, radius: float = 0.0, du: float = 0.0,
-              dv: float = 0.0) -> np.ndarray:
-    hl, hw = length / 2, width / 2
-    r = min(radius, hl, hw)
-    if r <= 0:
-        pts = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]], float)
-    else:
-        corners = [(hl - r, hw - r, 0), (-hl + r, hw - r, 90), (-hl + r, -hw + r, 180),
-                   (hl - r, -hw + r, 270)]
-        pts = []
-        for cu, cv, start in corners:
-            t = np.radians(np.linspace(start, start + 90, 8))
-            pts.extend(zip(cu + r * np.cos(t), cv + r * np.sin(t)))
-        pts = np.array(pts, float)
-    return pts + [du, dv]
-
-
-def shape_parts(kind: str, size: float, rng: np.random.Generator,
-                colour: Tuple[int, int, int]) -> List[Part]:
-    """Polygons of one object of ``kind`` with long dimension about ``size`` pixels."""
-    if kind == "ellipse":
-        return [(_ellipse_pts(size / 2, size / 2 / rng.uniform(1.8, 3.2)), colour)]
-    if kind == "disc":
-        return [(_ellipse_pts(size / 2, size / 2), colour)]
-    if kind == "rectangle":
-        width = size / rng.uniform(1.8, 3.5)
-        return [(_rect_pts(size, width, radius=rng.uniform(0, 6)), colour)]
-    if kind == "pen":
-        width = rng.uniform(13, 19)
-        cap = tuple(int(c) for c in np.clip(np.array(colour) * 0.6 + 40, 0, 255))
-        body = _rect_pts(size, width, radius=width / 2)
-        cap_part = _rect_pts(size * 0.28, width + 2, radius=width / 2, du=size * 0.36)
-        return [(body, colour), (cap_part, cap)]
-    if kind == "banana":
-        span = math.radians(rng.uniform(60, 90))       # arc angle
-        radius = size / 2 / math.sin(span / 2)         # chord = size
-        width = size / rng.uniform(4.0, 5.5)
-        t = np.linspace(-span / 2, span / 2, 40)
-        taper = width / 2 * (1 - 0.75 * (2 * t / span) ** 2)
-        sag = radius * math.cos(span / 2)
-        # centre line: an arc whose chord lies along u, bulging towards -v
-        cu, cv = radius * np.sin(t), -(radius * np.cos(t) - sag)
-        nu, nv = np.sin(t), -np.cos(t)                 # outward normal of the arc
-        outer = np.stack([cu + taper * nu, cv + taper * nv], axis=1)
-        inner = np.stack([cu - taper * nu, cv - taper * nv], axis=1)[::-1]
-        pts = np.concatenate([outer, inner])
-        mid = pts[:, 1].mean()
-        pts[:, 1] -= mid
-        tip = (90, 70, 30)
-        tips = [(_ellipse_pts(width * 0.12, width * 0.1, 12, du=cu[i], dv=cv[i] - mid), tip)
-                for i in (0, -1)]
-        return [(pts, colour)] + tips
-    if kind == "mug":
-        # side view: a body taller than wide, with a ring handle on one side
-        height = size
-        body_w = size / rng.uniform(1.5, 1.8)
-        body = _rect_pts(height, body_w, radius=4)
-        ring_r = height * 0.22
-        outer = _ellipse_pts(ring_r, ring_r * 0.9, 48, dv=body_w / 2 + ring_r * 0.35)
-        inner_hole = _ellipse_pts(ring_r * 0.55, ring_r * 0.45, 32, dv=body_w / 2 + ring_r * 0.35)
-        return [(outer, colour), (inner_hole, None), (body, colour)]
-    raise ValueError(f"unknown kind {kind!r}; expected one of {KINDS}")
-
-
-# --------------------------------------------------------------------------- backgrounds
-def _smooth_noise(rng: np.random.Generator, shape: Tuple[int, int], scale: float) -> np.ndarray:
-    """Zero-mean, unit-ish smooth noise with features of about ``scale`` pixels."""
-    h, w = shape
-    sh, sw = max(2, int(h / scale) + 2), max(2, int(w / scale) + 2)
-    coarse = rng.standard_normal((sh, sw)).astype(np.float32)
-    return cv2.resize(coarse, (w, h), interpolation=cv2.INTER_CUBIC)
-
-
-def _wood(rng: np.random.Generator, shape: Tuple[int, int], base: Sequence[float]) -> np.ndarray:
-    h, w = shape
-    theta = rng.uniform(0, math.pi)
-    yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
-    along = xx * math.cos(theta) + yy * math.sin(theta)
-    warp = _smooth_noise(rng, shape, 60) * 8
-    grain = np.sin((along + warp) / rng.uniform(3.0, 6.0)) * 0.5 + 0.5
-    rings = np.sin((along + warp * 3) / 25.0) * 0.5 + 0.5
-    shade = 1.0 - 0.18 * grain ** 3 - 0.10 * rings
-    return np.asarray(base, np.float32)[None, None, :] * shade[..., None]
-
-
-def _crushed_black(rng: np.random.Generator, shape: Tuple[int, int],
-                   texture: float = 0.0) -> np.ndarray:
-    """A black surface as a camera with crushed blacks sees it: mostly exactly [0, 0, 0]."""
-    v = np.maximum(rng.normal(-3.0, 3.0, shape).astype(np.float32) + texture, 0)
-    return np.repeat(v[..., None], 3, axis=2)
-
-
-def make_background(name: str, rng: np.random.Generator,
-                    shape: Tuple[int, int] = (480, 640)) -> np.ndarray:
-    """An HxWx3 float32 background image (0..255) of one of :data:`BACKGROUNDS`.
-
-    ``"cluttered"`` only makes the floor; :func:`random_scene` adds the clutter.
-    """
-    h, w = shape
-    if name == "beige":
-        base = np.array([214, 192, 152], np.float32) * rng.uniform(0.92, 1.04)
-        img = np.broadcast_to(base, (h, w, 3)).copy()
-        img *= (1 + 0.03 * _smooth_noise(rng, shape, 40))[..., None]
-    elif name == "white":
-        base = np.array([236, 236, 232], np.float32) * rng.uniform(0.95, 1.02)
-        img = np.broadcast_to(base, (h, w, 3)).copy()
-    elif name == "dark":
-        img = _crushed_black(rng, shape, 4.0 * np.abs(_smooth_noise(rng, shape, 30)))
-    elif name == "wood":
-        img = _wood(rng, shape, np.array([176, 124, 78]) * rng.uniform(0.9, 1.1))
-    elif name == "desk":
-        img = _wood(rng, shape, np.array([150, 105, 68]) * rng.uniform(0.9, 1.1))
-        # a black desk mat under the centre, covering well over a third of the frame
-        mat = np.zeros(shape, np.uint8)
-        x0, x1 = int(w * rng.uniform(0.05, 0.2)), int(w * rng.uniform(0.8, 1.0))
-        y0, y1 = int(h * rng.uniform(0.12, 0.25)), h
-        mat[y0:y1, x0:x1] = 1
-        black = _crushed_black(rng, shape)
-        img = np.where(mat[..., None] > 0, black, img)
-    elif name == "cluttered":
-        base = np.array([168, 172, 178], np.float32) * rng.uniform(0.9, 1.05)
-        img = np.broadcast_to(base, (h, w, 3)).copy()
-        img *= (1 + 0.05 * _smooth_noise(rng, shape, 12))[..., None]
-    else:
-        raise ValueError(f"unknown background {name!r}; expected one of {BACKGROUNDS}")
-    return img
 
 
 # --------------------------------------------------------------------------- rendering
@@ -338,7 +199,7 @@ def render(specs: Sequence[ObjectSpec], background: np.ndarray, rng: np.random.G
         for j in range(i + 1, len(masks)):
             masks[i] &= ~masks[j]
     if illumination > 0:
-        light = 1 + illumination * np.tanh(_smooth_noise(rng, (h, w), max(h, w) / 1.5))
+        light = 1 + illumination * np.tanh(smooth_noise(rng, (h, w), max(h, w) / 1.5))
         img *= light[..., None]
     if noise > 0:
         # shot-noise-like: weaker in the dark, so crushed blacks stay exactly 0
@@ -458,7 +319,7 @@ def _clutter(rng: np.random.Generator, shape: Tuple[int, int]) -> List[ObjectSpe
         x = (along * w, depth * w, along * w, (1 - depth) * w)[edge]
         y = (depth * h, along * h, (1 - depth) * h, along * h)[edge]
         length = rng.uniform(8, 40)
-        pts = _rect_pts(length, length / rng.uniform(1, 4))
+        pts = rect_pts(length, length / rng.uniform(1, 4))
         gray = rng.random() < 0.4
         specs.append(ObjectSpec("clutter", (x, y), float(rng.uniform(0, math.pi)),
                                 [(pts, _pick_colour(rng, gray))]))
