@@ -102,6 +102,45 @@ def test_scissors_blades_and_their_two_rings_are_one_object():
     assert thin.thin_part(union, 30, SIZE, _line_up) is union
 
 
+def test_the_thickness_at_a_bar_s_outline_is_its_half_width():
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    mask[100:113, 40:280] = 255   # 13 px wide
+    depth = cv2.distanceTransform(cv2.copyMakeBorder(mask, 1, 1, 1, 1, cv2.BORDER_CONSTANT, value=0),
+                                  cv2.DIST_L2, 3)[1:-1, 1:-1]
+    middle = thin.local_thickness(depth, 160, 106)
+    assert 6.0 <= middle <= 7.5
+    assert thin.local_thickness(depth, 160, 100) == pytest.approx(middle, abs=0.5)   # on the outline
+
+
+def test_a_tool_between_two_boxes_is_cut_from_both():
+    """Two boxes touch the tool's sides with a corner: their joint centroid lies on the tool's
+    axis, but beside it, not past an end."""
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    _bar(mask, (40, 120), (300, 120), 8)
+    for (cx, cy), tip in (((120, 88), (120, 116)), ((200, 152), (200, 124))):
+        d = abs(tip[1] - cy)   # a square on its corner, the corner on the tool's side
+        cv2.fillConvexPoly(mask, np.array([[cx, cy - d], [cx + d, cy], [cx, cy + d], [cx - d, cy]], np.int32), 255)
+    union = _region(mask)
+    part = thin.thin_part(union, 30, SIZE, _line_up)
+    assert part is not union
+    tool = _bar(np.zeros_like(mask), (40, 120), (300, 120), 8) > 0
+    assert _iou(_filled(part, mask.shape), tool) > 0.7
+
+
+def test_at_the_junction_the_centroids_decide():
+    """The centre just inside the box's edge, where the tool meets it: the tool's centroid is
+    the nearer, so the tool is the target; moved to the box's side, the box is."""
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    mask[40:140, 20:150] = 255   # its centroid off the tool's axis: no spoon's bowl
+    _bar(mask, (150, 120), (250, 120), 8)
+    union = _region(mask)
+    near_tool = (2 * 148 + 1, 2 * 119 + 1)   # image sizes whose centre is (148, 119)
+    part = thin.thin_part(union, 30, near_tool, _line_up)
+    assert part is not union and part.centroid[0] > 150
+    near_box = (2 * 120 + 1, 2 * 119 + 1)
+    assert thin.thin_part(union, 30, near_box, _line_up) is union
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 319), st.integers(0, 239)), min_size=3, max_size=12),
        st.integers(0, 319), st.integers(0, 239))

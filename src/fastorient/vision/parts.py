@@ -20,7 +20,7 @@ import numpy as np
 
 from fastorient.vision import steps
 from fastorient.vision.cut import cut_touching
-from fastorient.vision.thin import thin_part
+from fastorient.vision.thin import MIN_SOLIDITY_TO_SPLIT, thin_part
 
 #: Two chromaticities closer than this (rg chromaticity, times 255) are one colour.
 MIN_CHROMA_DISTANCE = 40.0
@@ -31,8 +31,6 @@ MIN_PART_SHARE = 0.15
 LINE_UP_MINOR = 0.75
 #: A part whose bounding box lies this much inside the other's is enclosed (a label).
 ENCLOSED_SHARE = 0.9
-#: A region this convex (area / convex hull area) or more is never split.
-MIN_SOLIDITY_TO_SPLIT = 0.92
 #: At most this many pixels are sampled for the two colours.
 _SAMPLES = 150
 

@@ -3,26 +3,32 @@
 Neither the colour split (:mod:`fastorient.vision.parts`) nor the outline cut
 (:mod:`fastorient.vision.cut`) tells a gray toothbrush from the white box it lies against, or a
 knife from the ball at its tip, when the outline does not pinch in on both sides of the contact.
-Their thickness does: when the region is much thicker somewhere else (:data:`THICKNESS_RATIO`
-times) than where it is nearest the image centre, an opening by a disc wider than the thin part
-keeps only the thick objects, and what it takes away, nearest the centre, is the thin one. It
-is the target when
+Their thickness does. The thickness at the point of the region nearest the image centre is the
+radius of the largest disc inside the region that holds it (:func:`local_thickness`, from the
+distance transform). When the region is somewhere :data:`THICKNESS_RATIO` times thicker than
+that, an opening by a disc wider than the thin part keeps only the thick objects, and what it
+takes away, nearest the point, is the thin one. When the point is not that thin (it lies on a
+thick object, or where a thin one meets it), the opening takes away whatever is thinner than
+the thickest part over THICKNESS_RATIO, and the thin part is the target only when its centroid
+is nearer the centre than every thick part's. The thin part is the target when also
 
 - the point nearest the centre is not on what the opening keeps (the edge of a thick object
   is thin too, near its outline);
 - it is long and thin (:data:`MIN_ELONGATION`): a tool, not the corner of a box that the
   opening rounded off;
-- it does not line up with a thick part, or with all of them taken as one (``line_up`` from
-  :mod:`fastorient.vision.parts`): a spoon's handle and bowl, a screwdriver's shaft and handle,
-  or the blades and the two rings of scissors are one object;
+- no thick part, nor all of them taken as one, lines up with it past one of its ends
+  (``line_up`` from :mod:`fastorient.vision.parts`, and :data:`END_SHARE`): a spoon's handle
+  and bowl, a screwdriver's shaft and handle, or the blades and the two rings of scissors are one
+  object, but two boxes either side of a tool are not;
 - and it does not lie along the thick part's side (:data:`MAX_CONTACT`): a box's side face,
   seen beside its top, is thin too.
 
-A region is only put to this rule when it is concave and neither of the others parted it
-(:func:`fastorient.vision.parts.split_touching`).
+A convex region (:data:`MIN_SOLIDITY_TO_SPLIT`) is one object; a concave one is put to this rule
+when neither of the others parted it (:func:`fastorient.vision.parts.split_touching`).
 """
 from __future__ import annotations
 
+import math
 from typing import Callable, Tuple
 
 import cv2
@@ -30,20 +36,36 @@ import numpy as np
 
 from fastorient.vision import steps
 
+#: A region this convex (area / convex hull area) or more is one object, never split (the
+#: split of :mod:`fastorient.vision.parts` asks the same of the regions it splits).
+MIN_SOLIDITY_TO_SPLIT = 0.92
 #: The region is somewhere this many times thicker than at the point nearest the centre.
 THICKNESS_RATIO = 2.5
 #: The opening's disc has this many times the thin part's half-width as its radius (plus one).
 OPEN_RADIUS = 1.5
 #: The thin part is at least this elongated (major / minor axis).
 MIN_ELONGATION = 2.5
-#: At most this share of the thin part's outline lies against the thick part (within the
-#: opening's radius and CONTACT_GAP pixels, as the opening also rounds the thick part off where
-#: it is pinched): a tool touches a box at its end or at a point, a box's side face all along.
+#: A thick part lines up with the thin one past its end when its centroid lies at least this
+#: share of the thin part's major axis from the thin part's centroid, along the axis.
+END_SHARE = 0.3
+#: At most this share of the thin part's outline lies against the thick part (within the radius
+#: of an opening that would take the part off, and CONTACT_GAP pixels, as the opening also rounds
+#: the thick part off where it is pinched): a tool touches a box at its end or at a point, a
+#: box's side face lies against its top all along.
 MAX_CONTACT = 0.4
 CONTACT_GAP = 2
-#: The thin part's thickness is read this far (pixels) around the point nearest the centre.
-_AROUND = 2
 _SQUARE = np.ones((3, 3), np.uint8)
+
+
+def local_thickness(depth: np.ndarray, px: int, py: int) -> float:
+    """The radius of the largest disc inside the region that holds the pixel (px, py), from the
+    region's distance transform ``depth``: the thin tool's half-width even at its outline."""
+    reach = int(math.ceil(float(depth.max())))
+    x0, y0 = max(0, px - reach), max(0, py - reach)
+    window = depth[y0:py + reach + 1, x0:px + reach + 1]
+    yy, xx = np.ogrid[y0 - py:y0 - py + window.shape[0], x0 - px:x0 - px + window.shape[1]]
+    holds = window >= np.sqrt(xx * xx + yy * yy) - 0.5
+    return float(window[holds].max()) if holds.any() else 0.0
 
 
 def _disc(radius: float) -> np.ndarray:
@@ -62,6 +84,9 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
         image_size: ``(width, height)`` of the image the region is in.
         line_up: ``f(a, b) -> bool``, whether two parts lie along one axis (one object).
     """
+    hull = cv2.contourArea(cv2.convexHull(target.contour))
+    if hull <= 0 or target.area >= MIN_SOLIDITY_TO_SPLIT * hull:
+        return target  # one convex object
     x, y, w, h = target.bbox
     inside = steps.contour_roi(target)
     padded = cv2.copyMakeBorder(inside, 1, 1, 1, 1, cv2.BORDER_CONSTANT, value=0)
@@ -72,25 +97,34 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
     cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
     k = int(np.argmin((xs - cx) ** 2 + (ys - cy) ** 2))
     px, py = int(xs[k]), int(ys[k])
-    near = float(depth[max(0, py - _AROUND):py + _AROUND + 1, max(0, px - _AROUND):px + _AROUND + 1].max())
-    if float(depth.max()) < THICKNESS_RATIO * near:
-        return target
-    radius = OPEN_RADIUS * near + 1.0
+    near, deepest = local_thickness(depth, px, py), float(depth.max())
+    by_point = deepest >= THICKNESS_RATIO * near
+    if by_point:  # the point nearest the centre is on a thin part
+        radius = OPEN_RADIUS * near + 1.0
+    else:  # on a thick part, or where a thin one meets it: the centroids decide
+        radius = OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0
     thick = cv2.bitwise_and(cv2.dilate(cv2.compare(depth, radius, cv2.CMP_GE), _disc(radius)), inside)
-    if cv2.dilate(thick, _SQUARE)[py, px]:
+    if by_point and cv2.dilate(thick, _SQUARE)[py, px]:
         return target  # the point is on the thick object's edge: it is not thin there
+    if not by_point and depth[py, px] >= radius:
+        return target  # the centre is well inside the thick part
     rest = cv2.bitwise_and(inside, cv2.bitwise_not(thick))
     rest = cv2.morphologyEx(rest, cv2.MORPH_OPEN, _SQUARE)
     parts = steps.contour_regions(rest, min_area)
     thick_parts = steps.contour_regions(thick, min_area)
     if not parts or not thick_parts:
         return target
-    part = _nearest(parts, px, py)
+    if by_point:
+        part = _nearest(parts, px, py)
+    else:
+        part = min(parts, key=lambda r: _distance(r, cx, cy))
+        if _distance(part, cx, cy) >= min(_distance(t, cx, cy) for t in thick_parts):
+            return target
     if part.elongation < MIN_ELONGATION:
         return target
-    if any(line_up(part, t) for t in thick_parts + [_whole(thick)]):
+    if any(_end_to_end(part, t, line_up) for t in thick_parts + [_whole(thick)]):
         return target  # a handle, a bowl, or a pair of rings (scissors, forceps)
-    if _contact(part, thick, int(radius) + CONTACT_GAP) > MAX_CONTACT:
+    if _contact(part, thick, int(OPEN_RADIUS * _half_width(part) + 1.0) + CONTACT_GAP) > MAX_CONTACT:
         return target  # along the thick part's side: a box's side face, not a tool against it
     return steps.shifted(part, x, y)
 
@@ -104,6 +138,12 @@ def _contact(part: steps.Region, thick: np.ndarray, gap: int) -> float:
     return cv2.countNonZero(cv2.bitwise_and(drawn, near)) / n if n else 1.0
 
 
+def _half_width(part: steps.Region) -> float:
+    """The part's deepest pixel: half the width of a tool."""
+    inside = cv2.copyMakeBorder(steps.contour_roi(part), 1, 1, 1, 1, cv2.BORDER_CONSTANT, value=0)
+    return float(cv2.distanceTransform(inside, cv2.DIST_L2, 3).max())
+
+
 def _whole(mask: np.ndarray) -> steps.Region:
     """All of ``mask`` as one region (its shape from its moments): two rings as one."""
     m = cv2.moments(mask, binaryImage=True)
@@ -113,9 +153,24 @@ def _whole(mask: np.ndarray) -> steps.Region:
                         major_axis=major, minor_axis=minor)
 
 
+def _end_to_end(part: steps.Region, other: steps.Region, line_up) -> bool:
+    """Whether ``other`` lines up with ``part`` beyond one of its ends (a bowl past a spoon's
+    handle), not beside it (two boxes either side of a tool, whose centroid is on its axis)."""
+    if not line_up(part, other):
+        return False
+    along = ((other.centroid[0] - part.centroid[0]) * math.cos(part.orientation)
+             - (other.centroid[1] - part.centroid[1]) * math.sin(part.orientation))  # image y down
+    return abs(along) >= END_SHARE * part.major_axis
+
+
+def _distance(region: steps.Region, cx: float, cy: float) -> float:
+    return math.hypot(region.centroid[0] - cx, region.centroid[1] - cy)
+
+
 def _nearest(parts, px: int, py: int) -> steps.Region:
     """The part holding the point (px, py), else the one whose outline is nearest it."""
     return max(parts, key=lambda r: cv2.pointPolygonTest(r.contour, (float(px), float(py)), True))
 
 
-__all__ = ["thin_part", "THICKNESS_RATIO", "OPEN_RADIUS", "MIN_ELONGATION", "MAX_CONTACT"]
+__all__ = ["thin_part", "local_thickness", "THICKNESS_RATIO", "OPEN_RADIUS", "MIN_ELONGATION",
+           "END_SHARE", "MAX_CONTACT"]
