@@ -45,9 +45,9 @@ figures on this machine.
 """
 from __future__ import annotations
 
+import importlib.util
 import logging
 import math
-import pkgutil
 from dataclasses import dataclass
 
 import numpy as np
@@ -137,10 +137,11 @@ class SimWorld(ScriptedMotion):
     def _choose_renderer(self, renderer: str, gui: bool) -> str:
         if renderer == "tiny" or (gui and renderer == "auto"):
             return "tiny"
-        loader = pkgutil.get_loader("eglRenderer")
-        if loader is not None:
+        # importlib, not pkgutil.get_loader (deprecated in Python 3.12, gone in 3.14)
+        spec = importlib.util.find_spec("eglRenderer")
+        if spec is not None and spec.origin:
             with native_stdout_to_stderr():
-                self._plugin = self.bullet.loadPlugin(loader.get_filename(), "_eglRendererPlugin")
+                self._plugin = self.bullet.loadPlugin(spec.origin, "_eglRendererPlugin")
         if self._plugin >= 0 and self._quiet_probe_egl():
             return "egl"
         if self._plugin >= 0:

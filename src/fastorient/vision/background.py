@@ -100,7 +100,8 @@ def _frame(colour: np.ndarray) -> np.ndarray:
 
 def _fit_model(members: np.ndarray, share: float, params: Params) -> BackgroundModel:
     """One background colour and its band from the border pixels ``members`` (Nx3)."""
-    colour = members.mean(axis=0, dtype=np.float64)
+    # (OpenCV's mean, in double: numpy's axis-0 mean took a tenth of the frame's time here)
+    colour = np.array(cv2.mean(np.ascontiguousarray(members).reshape(-1, 1, 3))[:3])
     frame = _frame(colour)
     coords = members @ frame.T.astype(np.float32)
     np.abs(coords[:, 1:], out=coords[:, 1:])

@@ -63,14 +63,10 @@ def local_thickness(depth: np.ndarray, px: int, py: int) -> float:
     reach = int(math.ceil(float(depth.max())))
     x0, y0 = max(0, px - reach), max(0, py - reach)
     window = depth[y0:py + reach + 1, x0:px + reach + 1]
-    yy, xx = np.ogrid[y0 - py:y0 - py + window.shape[0], x0 - px:x0 - px + window.shape[1]]
+    yy = np.arange(y0 - py, y0 - py + window.shape[0], dtype=np.float32)[:, None]
+    xx = np.arange(x0 - px, x0 - px + window.shape[1], dtype=np.float32)[None, :]
     holds = window >= np.sqrt(xx * xx + yy * yy) - 0.5
     return float(window[holds].max()) if holds.any() else 0.0
-
-
-def _disc(radius: float) -> np.ndarray:
-    d = 2 * int(round(radius)) + 1
-    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (d, d))
 
 
 def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int],
@@ -91,24 +87,36 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
     inside = steps.contour_roi(target)
     padded = cv2.copyMakeBorder(inside, 1, 1, 1, 1, cv2.BORDER_CONSTANT, value=0)
     depth = cv2.distanceTransform(padded, cv2.DIST_L2, 3)[1:-1, 1:-1]
-    ys, xs = np.nonzero(inside)
-    if len(xs) == 0:
-        return target
     cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
-    k = int(np.argmin((xs - cx) ** 2 + (ys - cy) ** 2))
-    px, py = int(xs[k]), int(ys[k])
-    near, deepest = local_thickness(depth, px, py), float(depth.max())
+    px, py = int(round(cx)), int(round(cy))
+    if not (0 <= px < w and 0 <= py < h and inside[py, px]):  # the region's pixel nearest it
+        ys, xs = np.nonzero(inside)
+        if len(xs) == 0:
+            return target
+        k = int(np.argmin((xs - cx) ** 2 + (ys - cy) ** 2))
+        px, py = int(xs[k]), int(ys[k])
+    deepest = float(depth.max())
+    if depth[py, px] >= OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0:
+        return target  # the centre is well inside a thick part (the test below, made early)
+    near = local_thickness(depth, px, py)
     by_point = deepest >= THICKNESS_RATIO * near
     if by_point:  # the point nearest the centre is on a thin part
         radius = OPEN_RADIUS * near + 1.0
     else:  # on a thick part, or where a thin one meets it: the centroids decide
         radius = OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0
-    thick = cv2.bitwise_and(cv2.dilate(cv2.compare(depth, radius, cv2.CMP_GE), _disc(radius)), inside)
-    if by_point and cv2.dilate(thick, _SQUARE)[py, px]:
-        return target  # the point is on the thick object's edge: it is not thin there
     if not by_point and depth[py, px] >= radius:
         return target  # the centre is well inside the thick part
+    # the opening: every pixel within ``radius`` of one at least ``radius`` deep
+    core = cv2.compare(depth, radius, cv2.CMP_GE)
+    if cv2.countNonZero(core) == 0:
+        return target
+    reach = cv2.distanceTransform(cv2.bitwise_not(core), cv2.DIST_L2, 3)
+    if by_point and reach[py, px] <= radius + 1.0:
+        return target  # the point is on the thick object's edge: it is not thin there
+    thick = cv2.bitwise_and(cv2.compare(reach, radius, cv2.CMP_LE), inside)
     rest = cv2.bitwise_and(inside, cv2.bitwise_not(thick))
+    if cv2.countNonZero(rest) < min_area:
+        return target  # nothing thin enough was taken off
     rest = cv2.morphologyEx(rest, cv2.MORPH_OPEN, _SQUARE)
     parts = steps.contour_regions(rest, min_area)
     thick_parts = steps.contour_regions(thick, min_area)
