@@ -141,6 +141,17 @@ def test_at_the_junction_the_centroids_decide():
     assert thin.thin_part(union, 30, near_box, _line_up) is union
 
 
+def test_an_l_bracket_s_arm_is_not_a_tool():
+    """Arms of one width: one object, whichever arm the centre is on."""
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    mask[40:200, 100:130] = 255    # the upright arm, 30 wide
+    mask[170:200, 100:300] = 255   # the foot, 30 wide
+    union = _region(mask)
+    for centre in ((115, 80), (250, 185)):
+        size = (2 * centre[0] + 1, 2 * centre[1] + 1)
+        assert thin.thin_part(union, 30, size, _line_up) is union
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 319), st.integers(0, 239)), min_size=3, max_size=12),
        st.integers(0, 319), st.integers(0, 239))
