@@ -112,6 +112,20 @@ def test_the_thickness_at_a_bar_s_outline_is_its_half_width():
     assert thin.local_thickness(depth, 160, 100) == pytest.approx(middle, abs=0.5)   # on the outline
 
 
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 79), st.integers(0, 59), st.integers(2, 20)), min_size=1,
+                max_size=6), st.integers(0, 79), st.integers(0, 59))
+def test_the_thickness_is_between_the_pixel_s_own_depth_and_the_deepest(discs, px, py):
+    mask = np.zeros((60, 80), np.uint8)
+    for x, y, r in discs:
+        cv2.circle(mask, (x, y), r, 255, -1)
+    depth = cv2.distanceTransform(mask, cv2.DIST_L2, 3)
+    if not mask[py, px]:
+        return
+    t = thin.local_thickness(depth, px, py)
+    assert depth[py, px] - 1e-6 <= t <= depth.max() + 1e-6
+
+
 def test_a_tool_between_two_boxes_is_cut_from_both():
     """Two boxes touch the tool's sides with a corner: their joint centroid lies on the tool's
     axis, but beside it, not past an end."""
