@@ -97,15 +97,13 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
         px, py = int(xs[k]), int(ys[k])
     deepest = float(depth.max())
     if depth[py, px] >= OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0:
-        return target  # the centre is well inside a thick part (the test below, made early)
+        return target  # the centre is well inside a thick part (deeper than the radius below)
     near = local_thickness(depth, px, py)
     by_point = deepest >= THICKNESS_RATIO * near
     if by_point:  # the point nearest the centre is on a thin part
         radius = OPEN_RADIUS * near + 1.0
     else:  # on a thick part, or where a thin one meets it: the centroids decide
         radius = OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0
-    if not by_point and depth[py, px] >= radius:
-        return target  # the centre is well inside the thick part
     # the opening: every pixel within ``radius`` of one at least ``radius`` deep
     core = cv2.compare(depth, radius, cv2.CMP_GE)
     if cv2.countNonZero(core) == 0:
