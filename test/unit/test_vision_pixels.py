@@ -36,6 +36,48 @@ def test_features_of_any_image_are_finite_and_bounded(seed, h, w, flat, stride):
     assert f.dtype == np.float32 and np.isfinite(f).all() and np.abs(f).max() <= 30.0
 
 
+def _band_share(image, band, bins):
+    """How often ``band`` (bool) shows each pixel's histogram cell, over the commonest (numpy)."""
+    cell = np.zeros(image.shape[:2], np.int64)
+    for c, n in enumerate(bins):
+        cell = cell * n + image[..., c] // (256 // n)
+    counts = np.bincount(cell[band], minlength=int(np.prod(bins))).astype(np.float64)
+    return counts[cell] / counts.max()
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), colours=st.integers(1, 6))
+def test_the_band_back_projection_counts_the_bands_cells(seed, colours):
+    # a table of a few values with an object of another: the object's pixels are 0 and the
+    # band's commonest cell 1
+    rng = np.random.default_rng(seed)
+    palette = rng.integers(0, 256, (colours + 1, 2))
+    img = palette[rng.integers(0, colours, (60, 80))].astype(np.uint8)
+    img[20:40, 30:50] = palette[colours]
+    band = np.zeros((60, 80), np.uint8)
+    band[:4], band[-4:], band[:, :4], band[:, -4:] = 1, 1, 1, 1
+    got = pixels._back_projection(np.ascontiguousarray(img), (0, 1), band, (16, 16))
+    assert np.abs(got - _band_share(img, band > 0, (16, 16))).max() <= 1.0 / 255 + 1e-6
+    assert got.max() == 1.0
+
+
+def test_a_three_channel_back_projection_is_refused():
+    # OpenCV's Python calcBackProject reads a 3-D histogram's wrong cells (the four band-colour
+    # features it made were 0 at every pixel)
+    img = np.zeros((8, 8, 3), np.uint8)
+    with pytest.raises(ValueError, match="two channels"):
+        pixels._back_projection(img, (0, 1, 2), np.ones((8, 8), np.uint8), (8, 8, 8))
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_no_feature_is_the_same_at_every_pixel_of_a_scene(seed):
+    scene = random_scene(seed)
+    work, _ = IMPROVED._working_image(scene.rgb)
+    f = pixels.pixel_features(work, Params().border_fraction)
+    spread = f.reshape(-1, f.shape[2]).std(axis=0)
+    assert (spread > 1e-3).all(), [n for n, v in zip(pixels.FEATURES, spread) if v <= 1e-3]
+
+
 def test_the_exported_weights_give_opencvs_outputs(tmp_path):
     rng = np.random.default_rng(0)
     x = rng.normal(0, 1, (400, len(pixels.FEATURES))).astype(np.float32)

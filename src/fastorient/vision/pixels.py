@@ -6,9 +6,8 @@ finds texture or a part of the object. This cue looks at each pixel of the worki
 through features measured against the border band (the table, as in the colour cue):
 
 - its Lab colour's distance from the band's median, in the band's own spreads;
-- how often the band shows its colour (back-projections of the band's Lab histograms);
 - its texture (gradient and local spread) over the band's, and how often the band shows that
-  texture at that brightness;
+  texture at that brightness (a back-projection of the band's histogram of the two);
 - the same features averaged around it, its distance from the image centre and its lightness.
 
 A multilayer perceptron of OpenCV's ml module, trained only on the project's own tuning pool of
@@ -31,9 +30,8 @@ from fastorient.vision.background import band_index
 
 #: The features, in the model's input order.
 FEATURES = (
-    "L_z", "a_z", "b_z", "lab_distance", "band_colour_8", "band_colour_16",
-    "band_colour_8_around", "band_colour_16_around", "gradient", "texture_5", "texture_11",
-    "spread_7", "band_texture", "band_texture_around", "lab_distance_7", "lab_distance_17",
+    "L_z", "a_z", "b_z", "lab_distance", "gradient", "texture_5", "texture_11", "spread_7",
+    "band_texture", "band_texture_around", "lab_distance_7", "lab_distance_17",
     "centre_distance", "lightness",
 )
 #: The shipped model (written by ``make pixel-model``).
@@ -57,7 +55,15 @@ def _band(shape, border_fraction: float) -> np.ndarray:
 
 
 def _back_projection(image: np.ndarray, channels, band_mask: np.ndarray, bins) -> np.ndarray:
-    """How often the band shows each pixel's value (0..1, 1 = the band's most common bin)."""
+    """How often the band shows each pixel's value (0..1, 1 = the band's most common bin), of
+    one or two channels.
+
+    Not three: OpenCV's Python binding turns a 3-D histogram (an (8, 8, 8) array) into an 8x8
+    Mat of 8 channels, and ``calcBackProject`` then reads the wrong cells (opencv/opencv#19001,
+    #29938). The band's Lab colour back-projected so was 0 at every pixel; those four features
+    were dropped (the model had learned nothing from them, see README, "The learned cue")."""
+    if len(channels) > 2:
+        raise ValueError("a back-projection of more than two channels goes wrong in cv2")
     ranges = [0, 256] * len(channels)
     hist = cv2.calcHist([image], list(channels), band_mask, list(bins), ranges)
     peak = float(hist.max())
@@ -79,8 +85,6 @@ def pixel_features(work: np.ndarray, border_fraction: float, stride: int = 1) ->
     spread = np.median(np.abs(samples - median), axis=0) * 1.4826 + _LAB_FLOOR
     z = (lab - median) / spread
     distance = np.log1p(np.minimum(np.sqrt((z * z).sum(axis=2)), 20.0))
-    colour8 = _back_projection(lab8, (0, 1, 2), band_mask, (8, 8, 8))
-    colour16 = _back_projection(lab8, (0, 1, 2), band_mask, (16, 16, 16))
     lightness = lab[..., 0]
     grad = cv2.magnitude(cv2.Sobel(lightness, cv2.CV_32F, 1, 0, ksize=3),
                          cv2.Sobel(lightness, cv2.CV_32F, 0, 1, ksize=3))
@@ -95,8 +99,7 @@ def pixel_features(work: np.ndarray, border_fraction: float, stride: int = 1) ->
     band_texture = _back_projection(pair, (0, 1), band_mask, (16, 16))
     centre = _centre_distance(h, w)
     planes = (
-        z[..., 0], z[..., 1], z[..., 2], distance, colour8, colour16,
-        cv2.blur(colour8, (7, 7)), cv2.blur(colour16, (15, 15)),
+        z[..., 0], z[..., 1], z[..., 2], distance,
         np.log1p(grad / (level(grad, 75) + _TEXTURE_FLOOR)),
         np.log1p(texture5 / (level(texture5, 50) + _TEXTURE_FLOOR)),
         np.log1p(texture11 / (level(texture11, 50) + _TEXTURE_FLOOR)),
