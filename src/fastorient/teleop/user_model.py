@@ -16,16 +16,16 @@ How it behaves (every random draw from one seeded ``numpy.random.Generator``):
   factor (``amplitude_sd``), so it over- and undershoots and corrects, and with its delay it
   overshoots a target it approaches fast;
 - **noise**: what it sees is off by errors that drift (image offset, relative distance, angle;
-  time constant ``noise_tau``), the thumb follows a plan with a lag (``stick_tau``) and a
-  signal-dependent tremor;
+  time constant ``noise_tau``; :mod:`~fastorient.teleop.user_eyes`), the thumb follows a plan
+  with a lag (``stick_tau``) and a signal-dependent tremor (:mod:`~fastorient.teleop.user_hand`);
 - **the task**: hold the deadman; centre the object with the stick that moves the camera in the
   image plane (start when it is more than ``centre_start`` half-heights off, stop within
   ``centre_stop``); move forward (or back) until it is at its chosen distance (drawn per user
   from ``target_distance``); with automatic wrist control off, turn the wrist with the two wrist
-  buttons, each press planned to last as long as the turn it sees should take (off by the
-  amplitude error), let go early once it looks within ``wrist_aim`` (plus ``anticipation`` of its
-  own delay) or overshot, and pressing again while it is more than ``wrist_start`` off -- the
-  grasp waits until it looks within ``wrist_tolerance`` (10 deg); with it on, wait up to
+  buttons (pressed while it looks more than ``wrist_start`` off, each press planned to last as
+  long as the turn should take, let go early once it looks within ``wrist_aim`` or overshot; see
+  :mod:`~fastorient.teleop.user_wrist`) -- the grasp waits until it looks within
+  ``wrist_tolerance`` (10 deg); with it on, wait up to
   ``wait_auto_wrist`` s for the wrist to get there. The forward stick and the wrist buttons are
   under one thumb (the Xbox pad's right stick and X/Y): with ``one_thumb`` it does one at a
   time, forward first;
@@ -35,6 +35,12 @@ How it behaves (every random draw from one seeded ``numpy.random.Generator``):
   where it is, up to ``max_attempts`` presses in all; a succeeded one ends the task. Pushing
   for ``stuck_time`` while nothing in view moves, it lets go of the deadman for one message and
   grips it again (teleop_node ignores a deadman held since before a grasp ended).
+
+This module holds the task: the phases above, the stick plans and the grasp. The user's eyes
+(the delay and the perception errors) are :class:`~fastorient.teleop.user_eyes.Eyes`, its hand
+(from a plan to a Joy message) :class:`~fastorient.teleop.user_hand.Hand`, its use of the wrist
+buttons :class:`~fastorient.teleop.user_wrist.WristButtons`. Its settings, percepts and outputs
+(:mod:`~fastorient.teleop.user_types`) and the input counter are re-exported here.
 
 Inputs are counted from the Joy stream by :class:`~fastorient.teleop.input_counter.InputCounter`
 (an onset of a stick axis, or a rising edge of a button; see there).
@@ -49,24 +55,19 @@ Example::
 """
 from __future__ import annotations
 
-import collections
 import math
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
 import numpy as np
 
-from fastorient.teleop.input_counter import BUTTON_ROLES, InputCounter
+from fastorient.teleop.input_counter import InputCounter
 from fastorient.teleop.joystick import JoystickConfig
+from fastorient.teleop.user_eyes import Eyes
+from fastorient.teleop.user_hand import Hand
 from fastorient.teleop.user_types import GRASP_STATES, PHASES, JoyOutput, Percept, UserConfig
+from fastorient.teleop.user_wrist import WristButtons
 from fastorient.vision.axial import wrap_axial
-
-
-def _layout_sizes(pad: JoystickConfig) -> Tuple[int, int]:
-    """(axes, buttons) of a Joy message for ``pad`` (its counts, else the Xbox pad's 8 and 11)."""
-    used_axes = max(pad.axis_linear.values(), default=-1) + 1
-    used_buttons = max((getattr(pad, n) for n in BUTTON_ROLES), default=-1) + 1
-    return (pad.axes_count or max(used_axes, 8)), (pad.buttons_count or max(used_buttons, 11))
 
 
 @dataclass
@@ -97,7 +98,7 @@ class UserModel:
         for name in ("grasp_button",) + (() if cfg.auto_wrist else ("wrist_ccw_button", "wrist_cw_button")):
             if getattr(self.pad, name) < 0:
                 raise ValueError(f"the pad has no {name}: the user cannot do the task")
-        self.n_axes, self.n_buttons = _layout_sizes(self.pad)
+        self._hand = Hand(cfg, self.pad, self.rng)
         rng = self.rng
         # The user's own constants.
         self.reaction_time = float(np.clip(rng.normal(cfg.reaction_time, cfg.reaction_sd), 0.15, 0.6))
@@ -108,33 +109,34 @@ class UserModel:
         self.auto_wrist = cfg.auto_wrist if auto_wrist_at_start is None else bool(auto_wrist_at_start)
         self.phase = "reacting"
         self.attempts = 0
-        self._seen: collections.deque = collections.deque()
+        self._eyes = Eyes(cfg, self.rng)
+        self._wrist = WristButtons(cfg, self.pad, self.rng)
         self._t: Optional[float] = None
-        self._stick = np.zeros(3)            # the thumb's deflection along camera x, y, z
         self._plan = _Plan()
         self._next_decision = -math.inf
         self._centring = False
-        self._turn_since: Optional[float] = None   # the wrist button held since
-        self._turn_e0, self._turn_checked = 0.0, False   # the error when pressed; progress checked
-        self._turn_prev = 0.0              # the error last seen while turning
-        self._turn_until = math.inf        # the planned end of the press
-        self._blocked = 0                  # a wrist direction that did not help (a joint limit)
-        self._released_t = -math.inf       # the last wrist release / motion stop
         self._still_since: Optional[float] = None
         self._ready_since: Optional[float] = None
         self._press_t: Optional[float] = None
         self._phase_t = 0.0
-        self._last_seen: Optional[Percept] = None
-        self._noise, self._noise_t = np.zeros(4), None   # perception errors (offset x, y, log d, angle)
         self._raw: Optional[Percept] = None
         self._progress = None              # (since, view) while pushing: the view last changed
-        self._last_visible: Optional[Percept] = None
 
     # ------------------------------------------------------------------ public
     @property
     def done(self) -> bool:
         """The task is over (grasped, or out of attempts)."""
         return self.phase in ("done", "gave_up")
+
+    @property
+    def n_axes(self) -> int:
+        """The number of axes in each Joy message."""
+        return self._hand.n_axes
+
+    @property
+    def n_buttons(self) -> int:
+        """The number of buttons in each Joy message."""
+        return self._hand.n_buttons
 
     def step(self, percept: Percept, t: Optional[float] = None) -> JoyOutput:
         """What the user's pad sends at time ``t`` (default ``percept.t``), having seen ``percept``.
@@ -150,52 +152,19 @@ class UserModel:
             raise ValueError(f"time went backwards: {t} < {self._t}")
         if percept.t > t + 1e-9:
             raise ValueError(f"a percept stamped {percept.t} after the time {t}")
-        if self._seen and percept.t < self._seen[-1].t - 1e-9:
-            raise ValueError(f"percepts went backwards: {percept.t} < {self._seen[-1].t}")
+        newest = self._eyes.newest
+        if newest is not None and percept.t < newest.t - 1e-9:
+            raise ValueError(f"percepts went backwards: {percept.t} < {newest.t}")
         if percept.grasp not in GRASP_STATES:
             raise ValueError(f"grasp must be one of {GRASP_STATES}, got {percept.grasp!r}")
         dt = 0.0 if self._t is None else t - self._t
         self._t = t
-        if not self._seen or percept.t > self._seen[-1].t:
-            self._seen.append(percept)
-        seen = self._delayed(t)
+        self._eyes.add(percept)
+        seen = self._eyes.delayed(t, self.reaction_time)
         if seen is None:
             return self._output(t, dt, (0.0, 0.0, 0.0), deadman=False)
         self._raw = seen                  # motion itself the user sees well (for _stuck)
-        return self._act(self._perceive(seen), t, dt)
-
-    # ----------------------------------------------------------------- seeing
-    def _delayed(self, t) -> Optional[Percept]:
-        """The newest percept at least one reaction time old."""
-        due = t - self.reaction_time + 1e-9
-        while len(self._seen) > 1 and self._seen[1].t <= due:
-            self._seen.popleft()
-        return self._seen[0] if self._seen[0].t <= due else None
-
-    def _perceive(self, p: Percept) -> Percept:
-        """``p`` through the user's eyes: errors that drift (Ornstein-Uhlenbeck, ``noise_tau``)."""
-        if self._last_seen is not None and self._last_seen.t == p.t:
-            return self._last_seen
-        cfg = self.config
-        sd = np.array([cfg.offset_noise, cfg.offset_noise, cfg.distance_noise, cfg.angle_noise])
-        draw = self.rng.normal(size=4)
-        if self._noise_t is None:
-            self._noise = sd * draw
-        else:
-            a = math.exp(-max(p.t - self._noise_t, 0.0) / cfg.noise_tau)
-            self._noise = a * self._noise + math.sqrt(1.0 - a * a) * sd * draw
-        self._noise_t = p.t
-        n = self._noise
-        ox, oy = p.offset
-        noisy = Percept(
-            t=p.t, visible=bool(p.visible), offset=(float(ox + n[0]), float(oy + n[1])),
-            distance=float(p.distance * math.exp(n[2])) if math.isfinite(p.distance) else math.nan,
-            wrist_error=float(wrap_axial(p.wrist_error + n[3])) if math.isfinite(p.wrist_error) else math.nan,
-            grasp=p.grasp)
-        self._last_seen = noisy
-        if noisy.visible:
-            self._last_visible = noisy
-        return noisy
+        return self._act(self._eyes.perceive(seen), t, dt)
 
     # ----------------------------------------------------------------- acting
     def _set_phase(self, phase, t):
@@ -247,13 +216,14 @@ class UserModel:
         if t >= self._next_decision:
             self._decide(p)
             self._next_decision = t + max(0.08, float(self.rng.normal(cfg.decision_period, cfg.decision_sd)))
-        self._watch_wrist(p, t)
+        self._plan.wrist = self._wrist.watch(p, t, self._plan.wrist, self._plan.forward, self.auto_wrist,
+                                             self.reaction_time, self.anticipation)
         plan = self._plan
         moving = plan.wrist != 0 or plan.forward != 0.0 or any(plan.lateral)
         if self._stuck(moving, t):
             # Pushing and nothing moves (the deadman not taken, a limit): let go and grip again.
             return self._output(t, dt, (*plan.lateral, plan.forward), deadman=False)
-        still = not moving and float(np.max(np.abs(self._stick))) < 0.05
+        still = not moving and float(np.max(np.abs(self._hand.stick))) < 0.05
         if not still:
             self._still_since = None
         elif self._still_since is None:
@@ -323,90 +293,19 @@ class UserModel:
                 forward = math.copysign(push, error)
         else:
             # Lost it: back off, toward where it was last seen.
-            last = self._last_visible
+            last = self._eyes.last_visible
             if last is not None:
                 lateral = tuple(float(np.clip(self.gain * o, -1, 1)) for o in last.offset)
             forward = -0.6
         turning = self._plan.wrist
         near = abs(p.distance - self.target_distance) <= 2 * cfg.distance_tol
-        if cfg.one_thumb and (turning or self._wants_wrist(p)) and near:
+        if cfg.one_thumb and (turning or self._wrist.wants(p, self.auto_wrist)) and near:
             forward = 0.0     # the thumb is on the wrist buttons (forward is close enough)
         self._plan = _Plan(lateral=lateral, forward=forward, wrist=turning)
 
-    def _wants_wrist(self, p) -> bool:
-        return (not self.auto_wrist and p.visible and math.isfinite(p.wrist_error)
-                and abs(p.wrist_error) > self.config.wrist_start)
-
-    def _watch_wrist(self, p: Percept, t: float) -> None:
-        """Press / release a wrist button (watched continuously, unlike the sticks)."""
-        cfg = self.config
-        plan = self._plan
-        if self.auto_wrist or not p.visible or not math.isfinite(p.wrist_error):
-            if plan.wrist:
-                self._release_wrist(t)
-            return
-        e = p.wrist_error
-        if plan.wrist:
-            # The user lets go a little early, knowing the wrist keeps turning while they react.
-            lead = self.anticipation * self.pad.scale_wrist * self.reaction_time
-            # Seen passing zero (not the +-90 deg seam, when going the long way round): overshot.
-            prev, self._turn_prev = self._turn_prev, e
-            overshot = prev * e < 0 and abs(prev - e) < math.pi / 2
-            if overshot or abs(e) <= cfg.wrist_aim + lead or t >= self._turn_until:
-                self._blocked = 0
-                self._release_wrist(t)
-            elif not self._turn_checked and t - self._turn_since > 1.0 + self.reaction_time:
-                # A second after pressing: has the scene turned the way it should?
-                self._turn_checked = True
-                if plan.wrist * wrap_axial(e - self._turn_e0) < math.radians(5.0):
-                    self._blocked = plan.wrist     # not that way (a joint limit): the other way
-                    self._release_wrist(t)
-            return
-        thumb_busy = cfg.one_thumb and plan.forward != 0.0
-        if abs(e) > cfg.wrist_start and not thumb_busy and p.t >= self._released_t:
-            # ccw (+) turns the scene counter-clockwise in the image: the error grows.
-            direction = -1 if e > 0 else 1
-            plan.wrist = -direction if direction == self._blocked else direction
-            self._turn_since, self._turn_e0, self._turn_checked = t, e, False
-            self._turn_prev = e
-            # A planned press: as long as the turn should take (off by the amplitude error); the
-            # user also lets go early when it looks aligned, or on seeing it overshoot.
-            turn = abs(e) if plan.wrist == direction else math.pi - abs(e)
-            amp = math.exp(self.rng.normal(0.0, cfg.amplitude_sd))
-            self._turn_until = t + turn / self.pad.scale_wrist * amp
-
-    def _release_wrist(self, t):
-        self._plan.wrist = 0
-        self._turn_since = None
-        self._released_t = t
-
     # ----------------------------------------------------------------- output
     def _output(self, t, dt, plan_xyz, deadman: bool = False, buttons=()) -> JoyOutput:
-        cfg, pad, rng = self.config, self.pad, self.rng
-        plan = np.asarray(plan_xyz, dtype=float)
-        k = 1.0 - math.exp(-dt / cfg.stick_tau) if dt > 0 else 0.0
-        self._stick += (plan - self._stick) * k
-        released = (plan == 0.0) & (np.abs(self._stick) < 0.03)
-        self._stick[released] = 0.0          # a released stick springs back to the centre
-        axes = [0.0] * self.n_axes
-        for i in cfg.trigger_axes:
-            if 0 <= i < self.n_axes:
-                axes[i] = 1.0
-        for j, name in enumerate("xyz"):
-            index = pad.axis_linear.get(name)
-            if index is None or index >= self.n_axes or self._stick[j] == 0.0:
-                continue
-            s = self._stick[j]
-            s += rng.normal(0.0, cfg.stick_noise + cfg.stick_noise_rel * abs(s))
-            scale = pad.scale_linear.get(name, 0.0)
-            axes[index] = float(np.clip(math.copysign(1.0, scale) * s, -1.0, 1.0)) if scale else 0.0
-        pressed = [0] * self.n_buttons
-        if deadman and pad.enable_button >= 0:
-            pressed[pad.enable_button] = 1
-        for b in buttons:
-            if 0 <= b < self.n_buttons:
-                pressed[b] = 1
-        return JoyOutput(t=t, axes=tuple(axes), buttons=tuple(pressed), phase=self.phase)
+        return self._hand.send(t, dt, plan_xyz, self.phase, deadman, buttons)
 
 
 def _push(value: float, least: float, band: float = 0.08) -> float:
