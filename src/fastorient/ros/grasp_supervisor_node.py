@@ -32,6 +32,10 @@ closed, and rospy drops what is published then; bad goal fields and unexpected e
 Parameters: every SupervisorConfig field (:mod:`fastorient.ros.supervisor_params`), every
 fastorient.Params field (as for fastorient_node), every MotionConfig field as ``~motion_<name>``,
 and :data:`NODE_PARAMS`.
+
+This module holds the parameters, the action server and the goal loop (stopping, actuation,
+the result); the subscribers' callbacks, the camera pose from tf and the wait for the inputs are
+in :mod:`fastorient.ros.grasp_inputs` (a mixin).
 """
 import dataclasses
 import threading
@@ -48,17 +52,15 @@ from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
 from fastorient import FastOrient
-from fastorient.control.intrinsics import Intrinsics
 from fastorient.control.motion_executor import MotionExecutor
-from fastorient.control.supervisor import GraspSupervisor, GripperState, Observation, Stage
+from fastorient.control.supervisor import GraspSupervisor, Observation, Stage
 from fastorient.control.supervisor.gate import MotionGate, goal_timeout
 from fastorient.msg import GraspAction, GraspFeedback, GraspResult
 from fastorient.ros import image_topic, supervisor_params
 from fastorient.ros.compressed_image import TRANSPORTS, decoder_for
-from fastorient.ros.image_conversion import ImageRejected
+from fastorient.ros.grasp_inputs import GraspInputs
 from fastorient.ros.node_params import Param, finite, one_of, positive, read_params
 from fastorient.ros.param_conversion import field_names, params_from
-from fastorient.ros.pose_conversion import quaternion_to_rot
 
 UR_JOINTS = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
              "wrist_3_joint"]
@@ -80,7 +82,7 @@ NODE_PARAMS = {
     "image_transport": Param("raw", str, one_of(*TRANSPORTS), "raw or compressed (<image>/compressed)"),
 }
 
-class GraspSupervisorNode:
+class GraspSupervisorNode(GraspInputs):
     """The action server; one goal at a time, run in actionlib's goal thread.
 
     Raises:
@@ -134,52 +136,6 @@ class GraspSupervisorNode:
         self.server.register_preempt_callback(self._on_preempt)
         rospy.on_shutdown(self._on_shutdown)
         self.server.start()
-
-    # -------------------------------------------------------------- inputs
-    def _on_image(self, msg):
-        try:
-            rgb = self._to_rgb(msg)
-        except ImageRejected as err:
-            rospy.logerr_throttle(2.0, f"grasp_supervisor: image rejected: {err}")
-            return
-        with self._lock:
-            self._frame_seq += 1
-            self._frame = (rgb, self._frame_seq, msg.header.stamp.to_sec())
-        self._wake.set()
-
-    def _on_info(self, msg):
-        try:
-            intr = Intrinsics.from_k(msg.K, msg.width, msg.height)
-        except ValueError as err:
-            rospy.logerr_throttle(5.0, f"grasp_supervisor: bad camera_info: {err}")
-            return
-        if not (intr.fx > 0 and intr.fy > 0 and intr.width > 0 and intr.height > 0):
-            rospy.logerr_throttle(5.0, "grasp_supervisor: camera_info without a calibration (K = 0)")
-            return
-        self._intrinsics = intr
-
-    def _on_joints(self, msg):
-        pos = dict(zip(msg.name, msg.position))
-        arm = self.node_cfg["arm_joints"]
-        if not all(n in pos for n in arm):
-            return
-        fingers = [pos[n] for n in self.node_cfg["finger_joints"] if n in pos]
-        gap = float(np.sum(fingers)) if fingers and len(fingers) == len(self.node_cfg["finger_joints"]) else None
-        self._joints = (tuple(float(pos[n]) for n in arm), gap)
-        self._joints_at = time.monotonic()
-        if len(msg.velocity) == len(msg.name):
-            vel = dict(zip(msg.name, msg.velocity))
-            self._speed = max(abs(float(vel[n])) for n in arm)
-
-    def _on_gripper_done(self, seq, state, result):
-        if result is None:
-            rospy.logwarn("grasp_supervisor: gripper goal ended (state %d) without a result", state)
-            return
-        with self._lock:
-            self._gripper = GripperState(position=float(result.position), effort=float(result.effort),
-                                         stalled=bool(result.stalled), reached_goal=bool(result.reached_goal),
-                                         seq=seq)
-        self._wake.set()
 
     # ------------------------------------------------------------- stopping
     def _stop_now(self):
@@ -330,37 +286,6 @@ class GraspSupervisorNode:
         moving = bool(np.any(act.twist != 0))
         if moving or self._twisting:  # a zero twist once after motion stops the arm now
             self._publish_twist(act.twist)
-
-    def _camera_pose(self):
-        """The camera's newest world pose from tf, (position (3,), rotation 3x3), or (None, None) when
-        there is none or it is older than ``~tf_timeout``."""
-        try:
-            ts = self.tf_buffer.lookup_transform(self.node_cfg["world_frame"], self.node_cfg["camera_frame"],
-                                                 rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
-            return None, None
-        age = (rospy.Time.now() - ts.header.stamp).to_sec()
-        if age > self.node_cfg["tf_timeout"]:  # a late driver or robot_state_publisher: hold still
-            rospy.logwarn_throttle(2.0, f"grasp_supervisor: camera pose from tf is {age:.2f} s old: holding still")
-            return None, None
-        t = ts.transform
-        q = (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w)
-        return (np.array([t.translation.x, t.translation.y, t.translation.z]), quaternion_to_rot(q))
-
-    def _wait_inputs(self):
-        """'' when camera_info, joint_states, tf and the gripper action are there, else what is missing."""
-        deadline = time.monotonic() + self.node_cfg["info_timeout"]
-        while not rospy.is_shutdown() and self._stop_reason is None and not self.server.is_preempt_requested():
-            missing = [name for name, ok in (
-                ("camera_info", self._intrinsics is not None), ("joint_states", self._joints is not None),
-                (f"tf {self.node_cfg['world_frame']} -> {self.node_cfg['camera_frame']}",
-                 self._camera_pose()[0] is not None),
-                (f"gripper action {self.node_cfg['gripper_action']}", self.gripper.wait_for_server(
-                    rospy.Duration(0.01)))) if not ok]
-            if not missing or time.monotonic() > deadline:
-                return ", ".join(missing)
-            time.sleep(0.05)
-        return ""
 
     def _publish_twist(self, twist):
         twist = np.asarray(twist, dtype=float)

@@ -90,7 +90,10 @@ class SceneLoggingClient(BulletClient):
 
 
 def scene_state(bullet) -> list:
-    """Every body's (id, base position, base orientation, joint positions): what a render shows."""
+    """Every body's (id, base position, base orientation, joint positions): what a render shows.
+
+    The one reading of a client's bodies: a mirror's frame carries it, and the world's render
+    cache compares a flat vector of it (``SimWorld._state_signature``)."""
     state = []
     for i in range(bullet.getNumBodies()):
         body = bullet.getBodyUniqueId(i)

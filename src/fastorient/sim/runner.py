@@ -2,11 +2,13 @@
 
 sim_node (fastorient.ros.sim_node) is a thin ROS face on this: it converts messages and calls
 the runner; everything about time and threads is here, where it is tested without a master.
+This module holds the loop, the pacing, the lock-step grants, the hooks and the robot's
+commands; its two mixins hold the rest: :mod:`fastorient.sim.jobs` (how other threads hand work
+to the simulation thread) and :mod:`fastorient.sim.scene_services` (the evaluation's operations).
 
 - **One owner.** PyBullet is not shared between threads. :meth:`run` is the simulation loop;
-  every other thread hands work to it with :meth:`call` (run a function there and wait for its
-  result or error) or :meth:`post` (do not wait). Before :meth:`run` starts, and when it is
-  never started (tests, scripts), :meth:`call` runs the function at once on the calling thread.
+  every other thread hands work to it with :meth:`call` or :meth:`post`
+  (:class:`~fastorient.sim.jobs.SimJobs`, whose module says when a job runs).
 - **Physics and drivers.** Each pass of the loop advances one physics step
   (:data:`~fastorient.sim.physics.TIME_STEP`); after every physics step -- also inside the
   world's own blocking motions -- the :class:`~fastorient.sim.driver.SimDriver` ends stale
@@ -57,22 +59,13 @@ from typing import Callable, Optional
 import numpy as np
 
 from fastorient.sim.driver import SimDriver
+from fastorient.sim.jobs import SimJobs
 from fastorient.sim.scene_services import SceneServices, Stopped
 from fastorient.sim.physics import PHYSICS_RATE, TIME_STEP
 
 LOG = logging.getLogger(__name__)
 #: The most physics steps one :meth:`SimRunner.step` call grants (100 simulated seconds).
 MAX_GRANT = int(100 * PHYSICS_RATE)
-
-
-class _Job:
-    def __init__(self, fn, in_motion_ok=False, waited=True):
-        self.fn = fn
-        self.in_motion_ok = in_motion_ok
-        self.waited = waited
-        self.done = threading.Event()
-        self.result = None
-        self.error = None
 
 
 def _make_world(runner, **kwargs):
@@ -88,7 +81,7 @@ def _make_world(runner, **kwargs):
     return _RunnerWorld(**kwargs)
 
 
-class SimRunner(SceneServices):
+class SimRunner(SimJobs, SceneServices):
     """The simulation thread's state: world, driver, job queue, pacing, lock-step budget.
 
     Args:
@@ -243,11 +236,6 @@ class SimRunner(SceneServices):
                 self.frames += 1
 
     # ------------------------------------------------------------- the loop
-    def claim(self) -> None:
-        """Make the calling thread the simulation thread now, before :meth:`run` (which it must
-        call later): from here on other threads' calls queue and wait for run()."""
-        self._owner = threading.get_ident()
-
     def run(self) -> None:
         """The simulation thread: jobs and physics until :meth:`shutdown` or ``should_stop``."""
         if self._owner is not None and self._owner != threading.get_ident():
@@ -280,91 +268,6 @@ class SimRunner(SceneServices):
             return self.mirror.request(deliver)
         deliver(self.world.camera_rgb())
         return True
-
-    def _run_jobs(self, in_motion: bool) -> None:
-        deferred = []
-        while True:
-            try:
-                job = self._jobs.get_nowait()
-            except queue.Empty:
-                break
-            if in_motion and not job.in_motion_ok:
-                deferred.append(job)
-                continue
-            try:
-                job.result = job.fn()
-            except Stopped as err:  # a job that stepped the world inside a stopped motion
-                job.error = RuntimeError("stopped")
-                job.done.set()
-                raise err
-            except Exception as err:  # reported to the caller; the simulation keeps running
-                job.error = err
-                if not job.waited:
-                    self.log(f"sim runner: {err}")
-            job.done.set()
-        for job in deferred:
-            self._jobs.put(job)
-
-    def _fail_pending(self, err) -> None:
-        while True:
-            try:
-                job = self._jobs.get_nowait()
-            except queue.Empty:
-                return
-            job.error = err
-            job.done.set()
-
-    def _running_elsewhere(self) -> bool:
-        return self._owner is not None and self._owner != threading.get_ident()
-
-    def call(self, fn, in_motion_ok: bool = False, timeout: Optional[float] = None):
-        """Run ``fn()`` on the simulation thread and return its result (or raise its error).
-
-        Args:
-            fn: the work; it may use the world and the driver.
-            in_motion_ok: may run between the steps of a blocking motion (else it waits for
-                the motion's end).
-            timeout: [s, wall] default ``call_timeout``.
-
-        Raises:
-            TimeoutError: the simulation thread did not answer in time.
-            RuntimeError: the simulation has stopped.
-        """
-        if self._closed:
-            raise RuntimeError("the simulation has stopped")
-        if not self._running_elsewhere():
-            return fn()
-        if self.should_stop():
-            raise RuntimeError("the simulation is shutting down")
-        job = _Job(fn, in_motion_ok)
-        self._jobs.put(job)
-        with self._cond:
-            self._cond.notify_all()
-        if not job.done.wait(self.call_timeout if timeout is None else timeout):
-            raise TimeoutError("the simulation thread did not answer in time")
-        if job.error is not None:
-            raise job.error
-        return job.result
-
-    def post(self, fn, in_motion_ok: bool = False) -> None:
-        """Queue ``fn()`` for the simulation thread without waiting (errors go to ``log``)."""
-        if not self._running_elsewhere():
-            try:
-                fn()
-            except Exception as err:
-                self.log(f"sim runner: {err}")
-            return
-        self._jobs.put(_Job(fn, in_motion_ok, waited=False))
-        with self._cond:
-            self._cond.notify_all()
-
-    def _interrupted(self, fn):
-        """``fn`` on the simulation thread after ending a running blocking motion."""
-        self._interrupt.set()
-        try:
-            return self.call(lambda: (self._interrupt.clear(), fn())[1])
-        finally:
-            self._interrupt.clear()
 
     # ----------------------------------------------------------- the robot
     def command_velocity(self, qd) -> None:

@@ -62,7 +62,7 @@ from fastorient.sim.names import require_name
 from fastorient.sim.native_output import native_stdout_to_stderr
 from fastorient.sim.objects import ObjectSpec, get_object, long_axis_endpoints, spawn_object
 from fastorient.sim.physics import TIME_STEP
-from fastorient.sim.render_mirror import SceneLoggingClient
+from fastorient.sim.render_mirror import SceneLoggingClient, scene_state
 from fastorient.sim.robot import UR10, rot_to_quat
 from fastorient.sim.scripted_motion import ScriptedMotion
 from fastorient.sim.scene import ROBOT_BASE, ROBOT_YAW, TABLE, SceneSpec, place
@@ -297,15 +297,15 @@ class SimWorld(ScriptedMotion):
         return self.camera.intrinsics(), self.camera.width, self.camera.height
 
     def _state_signature(self) -> np.ndarray:
-        """Every body's base pose and the robot's joint positions: what a render depends on."""
-        b = self.bullet
-        parts = []
-        for i in range(b.getNumBodies()):
-            pos, orn = b.getBasePositionAndOrientation(b.getBodyUniqueId(i))
+        """Every body's base pose, then the robot's joint positions, from :func:`scene_state`
+        (:mod:`fastorient.sim.render_mirror`): what a render depends on."""
+        parts, robot_joints = [], ()
+        for body, pos, orn, joints in scene_state(self.bullet):
             parts.extend(pos)
             parts.extend(orn)
-        n = b.getNumJoints(self.robot.id)
-        parts.extend(s[0] for s in b.getJointStates(self.robot.id, range(n)))
+            if body == self.robot.id:
+                robot_joints = joints
+        parts.extend(robot_joints)
         return np.asarray(parts, dtype=float)
 
     def _render(self, segmentation: bool) -> tuple[np.ndarray, np.ndarray | None]:
