@@ -27,6 +27,7 @@ import numpy as np
 from fastorient.vision import steps
 from fastorient.vision.background import band_index
 from fastorient.vision.foreground import _percentile, chroma_gradient, edge_gradient
+from fastorient.vision.kernels import SQUARE, ellipse
 
 #: The target is flooded when less than this share of its outline lies on an edge.
 MIN_EDGE_SHARE = 0.8
@@ -45,8 +46,7 @@ NEW_OUTLINE_OVER_TABLE = 2.0
 #: pass for an outline).
 TABLE_PERCENTILE = 75.0
 
-_SQUARE = np.ones((3, 3), np.uint8)
-_ELLIPSE5 = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+_ELLIPSE5 = ellipse(5)
 
 
 def edge_share(grad: np.ndarray, threshold: float, filled: np.ndarray, box) -> float:
@@ -57,11 +57,11 @@ def edge_share(grad: np.ndarray, threshold: float, filled: np.ndarray, box) -> f
     x0, y0, x1, y1 = max(0, x - 1), max(0, y - 1), min(gw, x + w + 1), min(gh, y + h + 1)
     region = np.zeros((y1 - y0, x1 - x0), np.uint8)
     region[y - y0:y - y0 + h, x - x0:x - x0 + w] = filled
-    ring = cv2.morphologyEx(region, cv2.MORPH_GRADIENT, _SQUARE)
+    ring = cv2.morphologyEx(region, cv2.MORPH_GRADIENT, SQUARE)
     n_ring = cv2.countNonZero(ring)
     if n_ring == 0:
         return 1.0
-    near = cv2.dilate(grad[y0:y1, x0:x1], _SQUARE)
+    near = cv2.dilate(grad[y0:y1, x0:x1], SQUARE)
     on_edge = cv2.compare(near, float(max(threshold, MIN_EDGE)), cv2.CMP_GE)
     return cv2.countNonZero(cv2.bitwise_and(on_edge, ring)) / n_ring
 
@@ -116,7 +116,7 @@ def flood(work: np.ndarray, target: steps.Region, border_fraction: float,
     for other in others:
         cv2.drawContours(markers, [other.contour], -1, 2, thickness=cv2.FILLED)
     x, y, w, h = target.bbox
-    seed = cv2.erode(inside, _SQUARE)
+    seed = cv2.erode(inside, SQUARE)
     markers[y:y + h, x:x + w][seed > 0] = 1
     cv2.watershed(cv2.GaussianBlur(work, (3, 3), 0), markers)
     flooded = cv2.compare(markers, 1, cv2.CMP_EQ)
@@ -151,7 +151,7 @@ def _new_outline_gradient(grad: np.ndarray, grown: steps.Region, target: steps.R
     x0, y0, x1, y1 = max(0, x - 1), max(0, y - 1), min(gw, x + w + 1), min(gh, y + h + 1)
     ring = np.zeros((y1 - y0, x1 - x0), np.uint8)
     cv2.drawContours(ring, [grown.contour], -1, 255, thickness=cv2.FILLED, offset=(-x0, -y0))
-    ring = cv2.morphologyEx(ring, cv2.MORPH_GRADIENT, _SQUARE)
+    ring = cv2.morphologyEx(ring, cv2.MORPH_GRADIENT, SQUARE)
     old = np.zeros_like(ring)
     cv2.drawContours(old, [target.contour], -1, 255, thickness=cv2.FILLED, offset=(-x0, -y0))
     ring = cv2.bitwise_and(ring, cv2.bitwise_not(cv2.dilate(old, _ELLIPSE5)))

@@ -11,11 +11,7 @@ import cv2
 import numpy as np
 
 from fastorient.vision.background import BackgroundModel, band_index
-
-
-def _ellipse(diameter: int) -> np.ndarray:
-    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (diameter, diameter))
-
+from fastorient.vision.kernels import SQUARE, ellipse
 
 # bits of a model's brightness classes (see _classes)
 _BAND, _TEXTURE, _SHADE = 1, 2, 4
@@ -175,7 +171,7 @@ def foreground_mask(rgb: np.ndarray, models: Sequence[BackgroundModel],
     weak = cv2.bitwise_and(band_bg, cv2.bitwise_not(texture_bg))
     if cv2.countNonZero(weak) < max(1, min_weak_area):
         return strong
-    weak = cv2.morphologyEx(weak, cv2.MORPH_OPEN, _ellipse(3))
+    weak = cv2.morphologyEx(weak, cv2.MORPH_OPEN, ellipse(3))
     dark = cv2.bitwise_and(weak, dark)
     bright = cv2.bitwise_and(weak, cv2.bitwise_not(dark))
     objects = cv2.bitwise_or(strong, bright)
@@ -200,8 +196,8 @@ def _shadows(dark: np.ndarray, objects: np.ndarray):
         return None
     # casters are clear foreground regions, not specks (terrazzo chips, noise)
     casters = cv2.morphologyEx(cv2.resize(objects, size, interpolation=cv2.INTER_NEAREST),
-                               cv2.MORPH_OPEN, _ellipse(3))
-    touching = np.unique(labels[cv2.bitwise_and(cv2.dilate(casters, _ellipse(3)), dark_s) > 0])
+                               cv2.MORPH_OPEN, ellipse(3))
+    touching = np.unique(labels[cv2.bitwise_and(cv2.dilate(casters, ellipse(3)), dark_s) > 0])
     touching = touching[touching > 0]
     if touching.size == 0:
         return None
@@ -221,7 +217,7 @@ def _shadows(dark: np.ndarray, objects: np.ndarray):
         return None
     # the shadows back at full size, a pixel wider so that their edges go with them
     back = cv2.resize(shadow[labels], (width, height), interpolation=cv2.INTER_NEAREST)
-    return cv2.dilate(back, _ellipse(3))
+    return cv2.dilate(back, ellipse(3))
 
 
 # Edge cue (improved mode's fallback): a gray, white or metallic object on a table of its own
@@ -244,7 +240,7 @@ def edge_gradient(rgb: np.ndarray, border_fraction: float,
     gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
     if smooth:
         gray = cv2.blur(gray, (3, 3))
-    grad = cv2.morphologyEx(gray, cv2.MORPH_GRADIENT, _SQUARE)
+    grad = cv2.morphologyEx(gray, cv2.MORPH_GRADIENT, SQUARE)
     return grad, _border_threshold(grad, border_fraction)
 
 
@@ -261,7 +257,7 @@ def chroma_gradient(rgb: np.ndarray, border_fraction: float) -> Tuple[np.ndarray
     edge here; shading and highlights of a gray, white or black object are not.
     """
     opponent = cv2.transform(cv2.blur(rgb, (3, 3)), _OPPONENT)
-    rg, bg = cv2.split(cv2.morphologyEx(opponent, cv2.MORPH_GRADIENT, _SQUARE))
+    rg, bg = cv2.split(cv2.morphologyEx(opponent, cv2.MORPH_GRADIENT, SQUARE))
     grad = cv2.max(rg, bg)
     return grad, _border_threshold(grad, border_fraction)
 
@@ -275,7 +271,6 @@ def _border_threshold(grad: np.ndarray, border_fraction: float) -> float:
     return max(EDGE_MIN, EDGE_FACTOR * _percentile(border, EDGE_PERCENTILE))
 
 
-_SQUARE = np.ones((3, 3), np.uint8)
 #: Up to this many values a partition finds a percentile fastest; beyond, a histogram (a
 #: partition of a large border's many equal values is slow).
 _PARTITION_MAX = 4096
@@ -318,10 +313,10 @@ def edge_mask(rgb: np.ndarray, border_fraction: float, close_kernel: int,
     grad, threshold = edge_gradient(rgb, border_fraction)
     _, edges = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
     if close_kernel:
-        edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, _ellipse(close_kernel))
+        edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, ellipse(close_kernel))
     padded = cv2.copyMakeBorder(edges, 1, 1, 1, 1, cv2.BORDER_CONSTANT, value=0)
     cv2.floodFill(padded, None, (0, 0), 128, flags=4)
     filled = cv2.compare(padded[1:-1, 1:-1], 128, cv2.CMP_NE)
     if open_kernel:
-        filled = cv2.morphologyEx(filled, cv2.MORPH_OPEN, _ellipse(open_kernel))
+        filled = cv2.morphologyEx(filled, cv2.MORPH_OPEN, ellipse(open_kernel))
     return filled

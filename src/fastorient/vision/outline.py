@@ -20,7 +20,8 @@ import cv2
 import numpy as np
 
 from fastorient.vision import steps
-from fastorient.vision.foreground import SHADOW_REACH, _ellipse, darker_table, edge_gradient
+from fastorient.vision.foreground import SHADOW_REACH, darker_table, edge_gradient
+from fastorient.vision.kernels import ellipse
 
 #: The enclosed region must hold this share of the target's pixels ...
 MIN_COVER = 0.7
@@ -76,7 +77,7 @@ def complete_by_outline(work: np.ndarray, target: steps.Region, border_fraction:
     grad, threshold = edge_gradient(work, border_fraction)
     height, width = grad.shape
     _, edges = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
-    edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, _ellipse(close_kernel))
+    edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, ellipse(close_kernel))
     # the outlines, holes filled, are the outer contours; the one around the target is cut out
     # with a margin for the opening
     k = close_kernel + 2
@@ -93,8 +94,8 @@ def complete_by_outline(work: np.ndarray, target: steps.Region, border_fraction:
         if cv2.countNonZero(cv2.bitwise_and(region[y - y0:y - y0 + h, x - x0:x - x0 + w],
                                             inside)) < MIN_COVER * n_inside:
             continue
-        region = cv2.morphologyEx(region, cv2.MORPH_OPEN, _ellipse(k))
-        region = cv2.erode(region, _ellipse(INSET))
+        region = cv2.morphologyEx(region, cv2.MORPH_OPEN, ellipse(k))
+        region = cv2.erode(region, ellipse(INSET))
         grown = _grown(region, (x0, y0), inside, (x - x0, y - y0), n_inside, max_area)
         if grown is None or adds_cast_shadow(work[y0:y1, x0:x1], grown, target, (x0, y0), models):
             return target

@@ -20,6 +20,7 @@ import numpy as np
 
 from fastorient.vision import steps
 from fastorient.vision.cut import cut_touching
+from fastorient.vision.kernels import ellipse
 from fastorient.vision.thin import MIN_SOLIDITY_TO_SPLIT, thin_part
 
 #: Two chromaticities closer than this (rg chromaticity, times 255) are one colour.
@@ -148,7 +149,7 @@ def _split_by_colour(work, target, min_area, image_size, open_kernel) -> Optiona
     m = float(((centres[0] + centres[1]) / 2.0) @ d) / 255.0
     plane = np.array([[d[0] - m, d[1] - m, -m, 128.0 - 3.0 * m]])
     second = cv2.compare(cv2.transform(roi, plane), 128, cv2.CMP_GT)
-    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (open_kernel, open_kernel))
+    kernel = ellipse(open_kernel)
     found: List[steps.Region] = []
     for colour in (cv2.bitwise_not(second), second):
         part_mask = cv2.bitwise_and(inside, colour)

@@ -27,6 +27,7 @@ import cv2
 import numpy as np
 
 from fastorient.vision.background import band_index
+from fastorient.vision.kernels import SQUARE
 
 #: The features, in the model's input order.
 FEATURES = (
@@ -192,7 +193,6 @@ def default_model() -> Optional[PixelModel]:
         return None
 
 
-_SQUARE = np.ones((3, 3), np.uint8)
 
 
 def object_values(work: np.ndarray, border_fraction: float,
@@ -207,5 +207,5 @@ def object_mask(values: np.ndarray) -> np.ndarray:
     """The pixels of a decision map (:func:`object_values`) that are "object" (uint8 0/255),
     opened and closed by 3x3."""
     mask = cv2.compare(values, 0.0, cv2.CMP_GT)
-    mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, _SQUARE)
-    return cv2.morphologyEx(mask, cv2.MORPH_CLOSE, _SQUARE)
+    mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, SQUARE)
+    return cv2.morphologyEx(mask, cv2.MORPH_CLOSE, SQUARE)

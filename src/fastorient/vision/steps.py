@@ -19,6 +19,7 @@ import cv2
 import numpy as np
 
 from fastorient.vision.axial import wrap_axial
+from fastorient.vision.kernels import ellipse
 from fastorient.vision.params import Params
 
 
@@ -183,9 +184,6 @@ def fill_holes(mask: np.ndarray) -> np.ndarray:
     return cv2.compare(padded[1:-1, 1:-1], 128, cv2.CMP_NE)
 
 
-def _ellipse(diameter: int) -> np.ndarray:
-    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (diameter, diameter))
-
 
 def open_close(mask: np.ndarray, open_kernel: int, close_kernel: int) -> np.ndarray:
     """Opening then closing with elliptical kernels, to remove noise and smooth shapes.
@@ -196,9 +194,9 @@ def open_close(mask: np.ndarray, open_kernel: int, close_kernel: int) -> np.ndar
     """
     out = mask
     if open_kernel:
-        out = cv2.morphologyEx(out, cv2.MORPH_OPEN, _ellipse(open_kernel))
+        out = cv2.morphologyEx(out, cv2.MORPH_OPEN, ellipse(open_kernel))
     if close_kernel:
-        out = cv2.morphologyEx(out, cv2.MORPH_CLOSE, _ellipse(close_kernel))
+        out = cv2.morphologyEx(out, cv2.MORPH_CLOSE, ellipse(close_kernel))
     return out
 
 

@@ -35,6 +35,7 @@ import cv2
 import numpy as np
 
 from fastorient.vision import steps
+from fastorient.vision.kernels import SQUARE
 
 #: A region this convex (area / convex hull area) or more is one object, never split (the
 #: split of :mod:`fastorient.vision.parts` asks the same of the regions it splits).
@@ -54,7 +55,6 @@ END_SHARE = 0.3
 #: box's side face lies against its top all along.
 MAX_CONTACT = 0.4
 CONTACT_GAP = 2
-_SQUARE = np.ones((3, 3), np.uint8)
 
 
 def local_thickness(depth: np.ndarray, px: int, py: int) -> float:
@@ -115,7 +115,7 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
     rest = cv2.bitwise_and(inside, cv2.bitwise_not(thick))
     if cv2.countNonZero(rest) < min_area:
         return target  # nothing thin enough was taken off
-    rest = cv2.morphologyEx(rest, cv2.MORPH_OPEN, _SQUARE)
+    rest = cv2.morphologyEx(rest, cv2.MORPH_OPEN, SQUARE)
     parts = steps.contour_regions(rest, min_area)
     thick_parts = steps.contour_regions(thick, min_area)
     if not parts or not thick_parts:
