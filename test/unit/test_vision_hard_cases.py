@@ -167,3 +167,28 @@ def test_the_region_over_the_centre_is_tried_before_a_nearer_centroid(seed):
     assert math.dist(regions[0].centroid, (106, 79.5)) < math.dist(regions[1].centroid, (106, 79.5))
     assert target.nearest_standing_out(work, regions, size, work, 1.0) is regions[1]
     assert steps.select_target(regions, size) is regions[0]   # paper mode: the centroid
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_target_of_the_colour_of_clutter_at_the_border_is_found(seed):
+    """A light box at the centre of a dark table, a light object of its colour cut by the image
+    border and a small red one in a corner: the border model takes the light colour for a second
+    table colour, and the red object is then the only one found (the edge cue is not asked).
+    The light colour is under the centre and the main one is not, so it is the target's and is
+    left out: the box is found, not the clutter."""
+    rng = np.random.default_rng(seed)
+    table = np.broadcast_to(np.array([40, 40, 43], np.float32), (480, 640, 3)).copy()
+    table *= (1 + 0.05 * rng.standard_normal((480, 640, 1))).astype(np.float32)
+    light = tuple(int(v) for v in rng.integers(205, 235, 3))
+    angle = rng.uniform(-1.5, 1.5)
+    box = ObjectSpec("box", (320 + rng.uniform(-20, 20), 240 + rng.uniform(-20, 20)), angle,
+                     [(_rect(-110, 110, -60, 60), light)])
+    clutter = ObjectSpec("clutter", (0.0, rng.uniform(200, 280)), rng.uniform(-0.3, 0.3),
+                         [(_rect(-70, 70, -150, 150), light)])
+    red = ObjectSpec("red", (640.0, 0.0), rng.uniform(0, 1.5), [(_rect(-60, 60, -40, 40), (200, 40, 40))])
+    rgb, masks = render([box, clutter, red], table, rng, noise=2.0)
+    truth, _ = mask_orientation(masks[0])
+    det = IMPROVED.detect(rgb)
+    assert det.found
+    assert _iou(det.mask, masks[0]) >= 0.5
+    assert _error_deg(det, truth) <= 10

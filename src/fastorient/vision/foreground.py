@@ -48,12 +48,17 @@ def _classes(rgb: np.ndarray, m: BackgroundModel) -> np.ndarray:
     return cv2.bitwise_and(cv2.LUT(cv2.extractChannel(coords, 0), lut), chroma)
 
 
+def _in_band(rgb: np.ndarray, m: BackgroundModel) -> np.ndarray:
+    """The pixels of ``rgb`` in model ``m``'s band (uint8 0/255)."""
+    return cv2.compare(cv2.bitwise_and(_classes(rgb, m), _BAND), 0, cv2.CMP_GT)
+
+
 def darker_table(rgb: np.ndarray, models: Sequence[BackgroundModel], ratio: float) -> np.ndarray:
     """Pixels in a background model's band (its chromaticity, shadows included) and darker
     than ``ratio`` times its brightness: the table in shade (uint8 0/255)."""
     out = None
     for m in models:
-        band = cv2.compare(cv2.bitwise_and(_classes(rgb, m), _BAND), 0, cv2.CMP_GT)
+        band = _in_band(rgb, m)
         # brightness along the model's colour, halved to fit 0..255 as in _classes
         bright = cv2.transform(rgb, (m.frame[:1] / 2.0).astype(np.float32))
         darker = cv2.compare(bright, ratio * float(m.frame[0] @ m.colour) / 2.0, cv2.CMP_LT)
@@ -83,7 +88,11 @@ def drop_target_colours(rgb: np.ndarray, models: Sequence[BackgroundModel],
     highlight found. A border colour is the target's when the image centre has it
     (:data:`CENTRE_SHARE` of the centre patch in its band) and the pixels of that colour
     connected to the centre reach the border; a table's second colour under an empty centre
-    (tiles, planks) is cut off from the border by the first. At least one model stays.
+    (tiles, planks) is cut off from the border by the first. A second colour that fills the
+    centre patch is also the target's when the main colour is not there (under
+    1 - CENTRE_SHARE of the patch): the border band showed it on another object of the
+    target's colour, cut by the border (clutter), and kept as the table it hid the target. At
+    least one model stays.
 
     Args:
         keep_main: never leave out the first (main) border colour: when an object was found
@@ -99,16 +108,24 @@ def drop_target_colours(rgb: np.ndarray, models: Sequence[BackgroundModel],
     r = max(1, int(round(CENTRE_FRACTION * min(h, w) / 2)))
     y0, y1, x0, x1 = h // 2 - r, h // 2 + r, w // 2 - r, w // 2 + r
     kept, dropped = [], False
+    main_at_centre = None
     for i, m in enumerate(models):
         if (keep_main and i == 0) or (m.spread < MIN_DROPPED_SPREAD
                                       and float(m.frame[0] @ m.colour) < FLAT_DARK):
             kept.append(m)
             continue
-        patch = cv2.compare(cv2.bitwise_and(_classes(rgb[y0:y1, x0:x1], m), _BAND), 0, cv2.CMP_GT)
+        patch = _in_band(rgb[y0:y1, x0:x1], m)
         if cv2.countNonZero(patch) < CENTRE_SHARE * patch.size:
             kept.append(m)
             continue
-        band = cv2.compare(cv2.bitwise_and(_classes(rgb, m), _BAND), 0, cv2.CMP_GT)
+        if i > 0:
+            if main_at_centre is None:
+                main = _in_band(rgb[y0:y1, x0:x1], models[0])
+                main_at_centre = cv2.countNonZero(main) >= (1.0 - CENTRE_SHARE) * main.size
+            if not main_at_centre:  # clutter of the target's colour on the border
+                dropped = True
+                continue
+        band = _in_band(rgb, m)
         patch = band[y0:y1, x0:x1]
         # the band's pixels connected to the centre (flood fill of the 255s from there)
         seed = tuple(int(v) for v in np.argwhere(patch > 0)[0][::-1] + (x0, y0))
