@@ -10,6 +10,7 @@ from fastorient import FastOrient
 from fastorient.vision import foreground, parts, steps, target
 from fastorient.vision.axial import axial_difference
 from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
+from fastorient.vision.tables import smooth_noise
 
 IMPROVED = FastOrient()
 
@@ -187,6 +188,26 @@ def test_a_target_of_the_colour_of_clutter_at_the_border_is_found(seed):
                          [(_rect(-70, 70, -150, 150), light)])
     red = ObjectSpec("red", (640.0, 0.0), rng.uniform(0, 1.5), [(_rect(-60, 60, -40, 40), (200, 40, 40))])
     rgb, masks = render([box, clutter, red], table, rng, noise=2.0)
+    truth, _ = mask_orientation(masks[0])
+    det = IMPROVED.detect(rgb)
+    assert det.found
+    assert _iou(det.mask, masks[0]) >= 0.5
+    assert _error_deg(det, truth) <= 10
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_dark_box_at_the_centre_is_found_over_clutter_in_a_corner(seed):
+    """A black box at the centre of a dark, grainy table is in the table's shadow band, so the
+    colour cues find only a red object in a corner. The learned cue finds the box at the
+    centre, apart from the red object and sure of it, and that is the target."""
+    rng = np.random.default_rng(seed)
+    table = np.broadcast_to(np.array([50, 50, 50], np.float32), (480, 640, 3)).copy()
+    table *= (1 + 0.3 * smooth_noise(rng, (480, 640), 6))[..., None]
+    angle = rng.uniform(-1.5, 1.5)
+    box = ObjectSpec("box", (320 + rng.uniform(-15, 15), 240 + rng.uniform(-15, 15)), angle,
+                     [(_rect(-100, 100, -45, 45), (20, 20, 20))])
+    red = ObjectSpec("red", (640.0, 0.0), rng.uniform(0, 1.5), [(_rect(-70, 70, -50, 50), (200, 40, 40))])
+    rgb, masks = render([box, red], table, rng, noise=2.0)
     truth, _ = mask_orientation(masks[0])
     det = IMPROVED.detect(rgb)
     assert det.found

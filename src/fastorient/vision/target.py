@@ -110,13 +110,19 @@ MIN_OBJECT_SHARE = 0.7
 PART_SHARE = 0.9
 PART_GROWTH = 1.3
 SURE_ADDED = 0.5
+#: ... or when the colour target is away from the image centre (neither covers it nor is near
+#: it) and the learned cue's is at the centre, shares no pixel with it and is sure (its mean
+#: decision at least SURE_NEARER): another object, nearer the centre, that the colour cues
+#: took for table (clutter of the target's colours found instead).
+SURE_NEARER = 0.8
 
 
 def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
                    search: Optional[np.ndarray], target: Optional[steps.Region],
                    models=()) -> Optional[steps.Region]:
     """``target``, or the learned cue's (:mod:`fastorient.vision.pixels`) target when the colour
-    cues found none, or one that is mostly table or a part to the learned cue (see
+    cues found none, or one away from the centre while the cue is sure of another object at it
+    (:data:`SURE_NEARER`), or one that is mostly table or a part to the learned cue (see
     :data:`MIN_OBJECT_SHARE`). Asked when the colour cues found no target, or one that neither
     covers nor is near the image centre, or whose outline is not on an edge
     (:func:`~fastorient.vision.flood.outline_on_edge`); ``p.learned_cue`` False: ``target``."""
@@ -138,6 +144,8 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     learned = split_touching(work, learned, min_area, size, p.kernel(p.close_kernel, scale))
     if target is None:
         return learned
+    if _nearer_and_sure(learned, target, values, size):
+        return learned
     x, y, bw, bh = target.bbox
     inside = steps.contour_roi(target)
     n_inside = max(1, cv2.countNonZero(inside))
@@ -158,6 +166,25 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
         return target
     grad = edge_gradient(work, p.border_fraction)[0]
     return learned if sharp_new_outline(grad, learned, target, p.border_fraction) else target
+
+
+def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.ndarray,
+                     size) -> bool:
+    """Whether the learned target is another object than ``target``, at the image centre where
+    ``target`` is not, and the cue is sure of it (see :data:`SURE_NEARER`)."""
+    at_centre = lambda r: steps.covers_centre(r, size) or near_centre(r, size)  # noqa: E731
+    if at_centre(target) or not at_centre(learned):
+        return False
+    lx, ly, lw, lh = learned.bbox
+    tx, ty, tw, th = target.bbox
+    x0, y0, x1, y1 = max(lx, tx), max(ly, ty), min(lx + lw, tx + tw), min(ly + lh, ty + th)
+    roi = steps.contour_roi(learned)
+    if x1 > x0 and y1 > y0:
+        shared = cv2.bitwise_and(roi[y0 - ly:y1 - ly, x0 - lx:x1 - lx],
+                                 steps.contour_roi(target)[y0 - ty:y1 - ty, x0 - tx:x1 - tx])
+        if cv2.countNonZero(shared) > 0:
+            return False
+    return cv2.mean(values[ly:ly + lh, lx:lx + lw], roi)[0] >= SURE_NEARER
 
 
 #: A target that reaches the border (its colour left out of the background) may cover up to
