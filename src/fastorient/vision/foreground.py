@@ -91,8 +91,8 @@ def drop_target_colours(rgb: np.ndarray, models: Sequence[BackgroundModel],
     (tiles, planks) is cut off from the border by the first. A second colour that fills the
     centre patch is also the target's when the main colour is not there (under
     1 - CENTRE_SHARE of the patch): the border band showed it on another object of the
-    target's colour, cut by the border (clutter), and kept as the table it hid the target. At
-    least one model stays.
+    target's colour cut by the border (clutter), and taken for the table's it would hide the
+    target. At least one model stays.
 
     Args:
         keep_main: never leave out the first (main) border colour: when an object was found
