@@ -193,8 +193,6 @@ def default_model() -> Optional[PixelModel]:
         return None
 
 
-
-
 def object_values(work: np.ndarray, border_fraction: float,
                   model: Optional[PixelModel] = None) -> Optional[np.ndarray]:
     """The model's (default: :func:`default_model`) decision for every pixel of ``work``

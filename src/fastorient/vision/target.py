@@ -90,7 +90,7 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
     whole = complete_by_outline(work, target, p.border_fraction, close, max_area, models)
     target = split_touching(work, whole, min_area, size, close)
     if outline_on_edge(work, target, p.border_fraction):
-        if steps.covers_centre(target, size) or near_centre(target, size):
+        if at_centre(target, size):
             return target, candidates
     else:
         # the parts cut off the target are not flooded (the whole is drawn under the target's seed)
@@ -172,8 +172,7 @@ def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.nda
                      size) -> bool:
     """Whether the learned target is another object than ``target``, at the image centre where
     ``target`` is not, and the cue is sure of it (see :data:`SURE_NEARER`)."""
-    at_centre = lambda r: steps.covers_centre(r, size) or near_centre(r, size)  # noqa: E731
-    if at_centre(target) or not at_centre(learned):
+    if at_centre(target, size) or not at_centre(learned, size):
         return False
     lx, ly, lw, lh = learned.bbox
     tx, ty, tw, th = target.bbox
@@ -243,6 +242,11 @@ def stands_out_at(work: np.ndarray, region: steps.Region, rgb: np.ndarray, scale
         return stands_out(work, inside, region.bbox)
     grown = cv2.resize(inside, (int(round(w * f)), int(round(h * f))), interpolation=cv2.INTER_NEAREST)
     return stands_out(view, np.ascontiguousarray(grown[:bh, :bw]), (bx, by, bw, bh))
+
+
+def at_centre(region: steps.Region, size) -> bool:
+    """Whether ``region`` covers the image centre or is :func:`near_centre`."""
+    return steps.covers_centre(region, size) or near_centre(region, size)
 
 
 def near_centre(region: steps.Region, size) -> bool:
