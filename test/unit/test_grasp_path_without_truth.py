@@ -12,6 +12,7 @@ import numpy as np
 SRC = pathlib.Path(__file__).resolve().parents[2] / "src" / "fastorient"
 GRASP_PATH = [*sorted((SRC / "control").rglob("*.py")),
               SRC / "ros" / "grasp_supervisor_node.py", SRC / "ros" / "grasp_inputs.py",
+              SRC / "ros" / "camera_info_conversion.py",
               SRC / "ros" / "arm_bridge_node.py",
               SRC / "ros" / "servo_node.py", SRC / "ros" / "teleop_node.py"]
 SIM_ONLY = ("GetGroundTruth", "get_ground_truth", "ResetScene", "reset_scene", "SimMotion", "hide_object",

@@ -40,10 +40,10 @@ from std_msgs.msg import Bool, Float64
 from fastorient.control import grasp_geometry
 from fastorient.control.arm_bridge import BridgeConfig
 from fastorient.control.arm_kinematics import ArmChain
-from fastorient.control.intrinsics import Intrinsics
 from fastorient.control.wrist import WristLimits
 from fastorient.msg import AutoWristState, Orientation
 from fastorient.ros.arm_bridge_node import package_urdf
+from fastorient.ros.camera_info_conversion import intrinsics_from_camera_info
 from fastorient.ros.node_params import Param, at_least_one, non_negative, positive, read_params
 from fastorient.ros.pose_conversion import quaternion_to_rot
 from fastorient.teleop.auto_wrist import AutoWrist, AutoWristConfig, JointHistory, Observation
@@ -141,10 +141,8 @@ class AutoWristNode:
             self.joints.add(t, float(q))
 
     def _on_info(self, msg):
-        try:
-            intr = Intrinsics.from_k(msg.K, msg.width, msg.height)
-        except ValueError as err:
-            rospy.logwarn_throttle(5.0, f"{NODE}: camera_info ignored: {err}")
+        intr = intrinsics_from_camera_info(msg, NODE)
+        if intr is None:
             return
         with self._lock:
             self.intrinsics, self.image_size = intr, (msg.width, msg.height)

@@ -47,6 +47,7 @@ from std_msgs.msg import Empty, Header, String
 from fastorient.gaze.fixation import FixationConfig, FixationDetector
 from fastorient.gaze.reach import CONFIRM_MODES, GazeReach, ReachConfig
 from fastorient.msg import GraspAction, GraspGoal, Orientation
+from fastorient.ros.camera_info_conversion import intrinsics_from_camera_info
 from fastorient.ros.node_params import Param, non_negative, one_of, positive, read_params
 from fastorient.ros.pose_conversion import quaternion_to_rot
 
@@ -162,9 +163,11 @@ class GazeTeleopNode:
             self.reach.button(rospy.get_time())
 
     def _on_camera_info(self, msg):
-        if msg.width > 0 and msg.height > 0 and msg.K[0] > 0:
-            with self._lock:
-                self._camera = (np.array(msg.K, float).reshape(3, 3), msg.width, msg.height)
+        intr = intrinsics_from_camera_info(msg, NODE)  # K 3x3, finite, fx, fy > 0, size > 0
+        if intr is None:
+            return
+        with self._lock:
+            self._camera = (np.array(msg.K, float).reshape(3, 3), msg.width, msg.height)
 
     def _on_orientation(self, msg):
         with self._lock:

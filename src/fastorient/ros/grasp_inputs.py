@@ -20,8 +20,8 @@ import numpy as np
 import rospy
 import tf2_ros
 
-from fastorient.control.intrinsics import Intrinsics
 from fastorient.control.supervisor import GripperState
+from fastorient.ros.camera_info_conversion import intrinsics_from_camera_info
 from fastorient.ros.image_conversion import ImageRejected
 from fastorient.ros.pose_conversion import quaternion_to_rot
 
@@ -41,15 +41,9 @@ class GraspInputs:
         self._wake.set()
 
     def _on_info(self, msg):
-        try:
-            intr = Intrinsics.from_k(msg.K, msg.width, msg.height)
-        except ValueError as err:
-            rospy.logerr_throttle(5.0, f"grasp_supervisor: bad camera_info: {err}")
-            return
-        if not (intr.fx > 0 and intr.fy > 0 and intr.width > 0 and intr.height > 0):
-            rospy.logerr_throttle(5.0, "grasp_supervisor: camera_info without a calibration (K = 0)")
-            return
-        self._intrinsics = intr
+        intr = intrinsics_from_camera_info(msg, "grasp_supervisor")
+        if intr is not None:
+            self._intrinsics = intr
 
     def _on_joints(self, msg):
         pos = dict(zip(msg.name, msg.position))

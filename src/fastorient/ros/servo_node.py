@@ -36,9 +36,9 @@ from sensor_msgs.msg import CameraInfo, Image
 from std_srvs.srv import SetBool, SetBoolResponse
 
 from fastorient import FastOrient
-from fastorient.control.intrinsics import Intrinsics
 from fastorient.control.servo_stage import ServoConfig, ServoStage, shows_last_twist
 from fastorient.msg import ServoState
+from fastorient.ros.camera_info_conversion import intrinsics_from_camera_info
 from fastorient.ros.image_conversion import ImageRejected, image_to_rgb
 from fastorient.ros.node_params import Param, positive, read_params
 from fastorient.ros.param_conversion import field_names, params_from
@@ -121,12 +121,8 @@ class ServoNode:
 
     # -------------------------------------------------------------- inputs
     def _on_info(self, msg):
-        try:
-            intr = Intrinsics.from_k(msg.K, msg.width, msg.height)
-        except ValueError as err:
-            rospy.logerr_throttle(5.0, f"servo_node: bad camera_info: {err}")
-            return
-        if intr.fx > 0 and intr.fy > 0:
+        intr = intrinsics_from_camera_info(msg, "servo_node")
+        if intr is not None:
             self._intrinsics = intr
 
     def _on_image(self, msg):
