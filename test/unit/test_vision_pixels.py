@@ -202,3 +202,37 @@ def test_a_missing_model_warns_and_the_detector_goes_on_without_the_cue(monkeypa
         assert _iou(det, mask) == pytest.approx(_iou(COLOUR_CUES.detect(rgb), mask))
     finally:
         pixels.default_model.cache_clear()
+
+
+def _trimmed_case(monkeypatch, added_decision):
+    """A box O at the centre of a plain table; the colour target T is its left end A and a strip
+    B of table beside it (B a quarter of T); the learned cue's decision is +1 over A, the given
+    value over the rest of O and -1 elsewhere (a fake map: this checks the rule, not the model)."""
+    rng = np.random.default_rng(0)
+    work = np.clip(rng.normal(120, 2.0, (160, 213, 3)), 0, 255).astype(np.uint8)
+    work[60:100, 70:170] = (170, 170, 175)                          # O, 40x100
+    colour = np.zeros((160, 213), np.uint8)
+    colour[60:100, 70:115] = 255                                    # A, 40x45
+    colour[60:100, 55:70] = 255                                     # B, 40x15 of table
+    values = np.full((160, 213), -1.0, np.float32)
+    values[60:100, 115:170] = added_decision
+    values[60:100, 70:115] = 1.0
+    monkeypatch.setattr(target, "object_values", lambda *a, **k: values)
+    colour_target = max(target.steps.contour_regions(colour), key=lambda r: r.area)
+    return work, colour_target
+
+
+@pytest.mark.parametrize("added, taken", [(1.0, True), (0.6, False)])
+def test_a_colour_target_that_took_in_table_is_replaced_only_when_the_cue_is_surer(
+        monkeypatch, added, taken):
+    # the learned region holds 75% of the colour target (under PART_SHARE): it replaces it when
+    # the cue's mean decision over what it adds is at least SURE_OVERRULED, and never on a step
+    # in the image alone (the rule for a part held whole, which tiles' edges would pass)
+    assert target.SURE_PART_SHARE < 0.75 < target.PART_SHARE
+    assert target.SURE_ADDED < 0.6 < target.SURE_OVERRULED
+    monkeypatch.setattr(target, "sharp_new_outline", lambda *a: True)
+    work, colour_target = _trimmed_case(monkeypatch, added)
+    out = target.second_opinion(Params(), work, work, 1.0, None, colour_target)
+    x, y, w, h = out.bbox
+    assert (x, x + w) == ((70, 170) if taken else (55, 115))
+    assert out is not colour_target if taken else out is colour_target

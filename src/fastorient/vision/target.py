@@ -106,15 +106,20 @@ MIN_OBJECT_SHARE = 0.7
 #: colour cues found a part of it), when the cue is sure of what it adds (its mean decision
 #: there at least SURE_ADDED, of about +-1.05), or else what it adds is not the target's cast
 #: shadow and its new outline is a step in the image (the flood's rule,
-#: :func:`~fastorient.vision.flood.sharp_new_outline`).
+#: :func:`~fastorient.vision.flood.sharp_new_outline`) ...
 PART_SHARE = 0.9
 PART_GROWTH = 1.3
 SURE_ADDED = 0.5
+#: ... or when it holds only this share of the colour target (which took in some table beside
+#: the object too: its cast shadow, a strip of grain) and the cue is sure of what it adds to
+#: the level SURE_OVERRULED (a step in the image is not enough there: tiles' edges are steps) ...
+SURE_PART_SHARE = 0.6
 #: ... or when the colour target is away from the image centre (neither covers it nor is near
-#: it) and the learned cue's is at the centre, shares no pixel with it and is sure (its mean
-#: decision at least SURE_NEARER): another object, nearer the centre, that the colour cues
-#: took for table (clutter of the target's colours found instead).
-SURE_NEARER = 0.8
+#: it) and the learned cue's is at the centre, shares no pixel with it and is sure of it to
+#: that level: another object, nearer the centre, that the colour cues took for table (clutter
+#: of the target's colours found instead). The cue's mean decision (of about +-1.05) at which it
+#: overrules pixels that the colour cues claim.
+SURE_OVERRULED = 0.8
 
 
 def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
@@ -122,8 +127,8 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
                    models=()) -> Optional[steps.Region]:
     """``target``, or the learned cue's (:mod:`fastorient.vision.pixels`) target when the colour
     cues found none, or one away from the centre while the cue is sure of another object at it
-    (:data:`SURE_NEARER`), or one that is mostly table or a part to the learned cue (see
-    :data:`MIN_OBJECT_SHARE`). Asked when the colour cues found no target, or one that neither
+    (:data:`SURE_OVERRULED`), or one that is mostly table or a part to the learned cue, or a
+    part with some table beside it (see :data:`MIN_OBJECT_SHARE` and what follows it). Asked when the colour cues found no target, or one that neither
     covers nor is near the image centre, or whose outline is not on an edge
     (:func:`~fastorient.vision.flood.outline_on_edge`); ``p.learned_cue`` False: ``target``."""
     if not p.learned_cue:
@@ -156,11 +161,15 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
         return target
     drawn = np.zeros((h, w), np.uint8)
     cv2.drawContours(drawn, [learned.contour], -1, 255, thickness=cv2.FILLED)
-    if cv2.countNonZero(cv2.bitwise_and(drawn[y:y + bh, x:x + bw], inside)) < PART_SHARE * n_inside:
+    held = cv2.countNonZero(cv2.bitwise_and(drawn[y:y + bh, x:x + bw], inside))
+    if held < SURE_PART_SHARE * n_inside:
         return target
     added = drawn  # the learned region less the colour target
     added[y:y + bh, x:x + bw] = cv2.bitwise_and(added[y:y + bh, x:x + bw], cv2.bitwise_not(inside))
-    if cv2.mean(values, added)[0] >= SURE_ADDED:
+    sure = cv2.mean(values, added)[0]
+    if held < PART_SHARE * n_inside:
+        return learned if sure >= SURE_OVERRULED else target
+    if sure >= SURE_ADDED:
         return learned
     if adds_cast_shadow(work, learned, target, (0, 0), models):
         return target
@@ -171,7 +180,7 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
 def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.ndarray,
                      size) -> bool:
     """Whether the learned target is another object than ``target``, at the image centre where
-    ``target`` is not, and the cue is sure of it (see :data:`SURE_NEARER`)."""
+    ``target`` is not, and the cue is sure of it (see :data:`SURE_OVERRULED`)."""
     if at_centre(target, size) or not at_centre(learned, size):
         return False
     lx, ly, lw, lh = learned.bbox
@@ -183,7 +192,7 @@ def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.nda
                                  steps.contour_roi(target)[y0 - ty:y1 - ty, x0 - tx:x1 - tx])
         if cv2.countNonZero(shared) > 0:
             return False
-    return cv2.mean(values[ly:ly + lh, lx:lx + lw], roi)[0] >= SURE_NEARER
+    return cv2.mean(values[ly:ly + lh, lx:lx + lw], roi)[0] >= SURE_OVERRULED
 
 
 #: A target that reaches the border (its colour left out of the background) may cover up to
