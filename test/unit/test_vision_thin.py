@@ -61,14 +61,57 @@ def test_the_tool_at_the_centre_is_cut_from_the_box(angle):
     assert (_filled(part, box.shape) & (box > 0)).sum() < 0.1 * part.area
 
 
-def test_the_box_at_the_centre_is_kept_whole():
-    box, tool = _box_and_tool()
-    # the same objects moved so that the box holds the centre
+@pytest.mark.parametrize("angle", [20.0, 40.0, 60.0])
+def test_the_box_at_the_centre_is_found_without_the_tool(angle):
+    # the same objects moved so that the box holds the centre: the box, not the union
+    box, tool = _box_and_tool(angle)
     shift = np.float32([[1, 0, 80], [0, 1, 0]])
     box, tool = (cv2.warpAffine(m, shift, SIZE, flags=cv2.INTER_NEAREST) for m in (box, tool))
     union = _region(cv2.bitwise_or(box, tool))
     assert box[119, 159]
+    part = _filled(thin.thin_part(union, 30, SIZE, _line_up), box.shape)
+    assert _iou(part, box > 0) > 0.95
+    assert (part & (tool > 0) & (box == 0)).sum() < 0.05 * (tool > 0).sum()
+
+
+def test_a_handle_in_line_with_the_box_at_the_centre_stays_on():
+    # a thin part along the thick one's axis past its end is its handle or shaft: one object
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    mask[100:140, 110:190] = 255                  # the thick part over the centre
+    _bar(mask, (189, 120), (300, 120), 8)         # a shaft out of its right end, in line
+    union = _region(mask)
     assert thin.thin_part(union, 30, SIZE, _line_up) is union
+
+
+def test_a_bar_with_a_bulge_smaller_than_an_object_is_left_as_it_is():
+    # the thick part (a disc on a bar, at the centre) is under min_area: nothing to keep apart
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    _bar(mask, (40, 120), (280, 120), 8)
+    cv2.circle(mask, (159, 119), 9, 255, -1)
+    union = _region(mask)
+    assert thin.thin_part(union, 300, SIZE, _line_up) is union
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 319), st.integers(0, 239), st.integers(1, 40),
+                          st.booleans()), min_size=1, max_size=6),
+       st.integers(0, 319), st.integers(0, 239), st.integers(5, 600))
+def test_any_union_of_boxes_and_bars_gives_a_part_of_it(shapes, cx, cy, min_area):
+    # never raises, and what it gives is (within the opening's one-pixel rounding) inside
+    mask = np.zeros(SIZE[::-1], np.uint8)
+    for i, (x, y, r, bar) in enumerate(shapes):
+        if bar:
+            _bar(mask, (x, y), ((x + 7 * r) % 320, (y + 3 * r * (i + 1)) % 240), max(1, r // 5))
+        else:
+            cv2.rectangle(mask, (x, y), (x + r, y + r), 255, -1)
+    found = steps.contour_regions(mask, min_area)
+    if not found:
+        return
+    union = max(found, key=lambda r: r.area)
+    part = thin.thin_part(union, min_area, (2 * cx + 1, 2 * cy + 1), _line_up)
+    inside = _filled(union, mask.shape)
+    assert part.area <= union.area
+    assert (_filled(part, mask.shape) & ~inside).sum() <= 0.02 * max(part.area, 1) + 4
 
 
 def test_a_side_face_along_a_box_is_not_a_tool():
@@ -143,7 +186,8 @@ def test_a_tool_between_two_boxes_is_cut_from_both():
 
 def test_at_the_junction_the_centroids_decide():
     """The centre just inside the box's edge, where the tool meets it: the tool's centroid is
-    the nearer, so the tool is the target; moved to the box's side, the box is."""
+    the nearer, so the tool is the target; moved to the box's side, the box is (without the
+    tool)."""
     mask = np.zeros(SIZE[::-1], np.uint8)
     mask[40:140, 20:150] = 255   # its centroid off the tool's axis: no spoon's bowl
     _bar(mask, (150, 120), (250, 120), 8)
@@ -152,7 +196,9 @@ def test_at_the_junction_the_centroids_decide():
     part = thin.thin_part(union, 30, near_tool, _line_up)
     assert part is not union and part.centroid[0] > 150
     near_box = (2 * 120 + 1, 2 * 119 + 1)
-    assert thin.thin_part(union, 30, near_box, _line_up) is union
+    box = thin.thin_part(union, 30, near_box, _line_up)
+    x, _, w, _ = box.bbox
+    assert x + w <= 151 and box.area > 0.9 * 100 * 130
 
 
 def test_an_l_bracket_s_arm_is_not_a_tool():

@@ -23,6 +23,12 @@ is nearer the centre than every thick part's. The thin part is the target when a
 - and it does not lie along the thick part's side (:data:`MAX_CONTACT`): a box's side face,
   seen beside its top, is thin too.
 
+When the thick object is the target (the point nearest the centre is deep inside it, or on
+its edge, or the thick part's centroid is the nearer), the same opening takes the tools off it:
+the target is then the thick object without the long thin parts that the opening takes away,
+under the same two conditions (not in line past its end, not along its side), and not the two
+objects as one (:func:`_without_tools`).
+
 A convex region (:data:`MIN_SOLIDITY_TO_SPLIT`) is one object; a concave one is put to this rule
 when neither of the others parted it (:func:`fastorient.vision.parts.split_touching`).
 """
@@ -72,7 +78,7 @@ def local_thickness(depth: np.ndarray, px: int, py: int) -> float:
 def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int],
               line_up: Callable[[steps.Region, steps.Region], bool]) -> steps.Region:
     """``target``, or the thin object nearest the image centre when it touches a much thicker
-    one (module docstring).
+    one, or the thick one without the thin ones when it is the nearer (module docstring).
 
     Args:
         target: a region with contour (:func:`fastorient.vision.steps.contour_regions`).
@@ -97,7 +103,8 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
         px, py = int(xs[k]), int(ys[k])
     deepest = float(depth.max())
     if depth[py, px] >= OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0:
-        return target  # the centre is well inside a thick part (deeper than the radius below)
+        # the centre is well inside a thick part (deeper than the radius below): a tool against it
+        return _without_tools(target, inside, depth, deepest, (px, py), min_area, line_up)
     near = local_thickness(depth, px, py)
     by_point = deepest >= THICKNESS_RATIO * near
     if by_point:  # the point nearest the centre is on a thin part
@@ -110,7 +117,8 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
         return target
     reach = cv2.distanceTransform(cv2.bitwise_not(core), cv2.DIST_L2, 3)
     if by_point and reach[py, px] <= radius + 1.0:
-        return target  # the point is on the thick object's edge: it is not thin there
+        # the point is on the thick object's edge: it is not thin there
+        return _without_tools(target, inside, depth, deepest, (px, py), min_area, line_up)
     thick = cv2.bitwise_and(cv2.compare(reach, radius, cv2.CMP_LE), inside)
     rest = cv2.bitwise_and(inside, cv2.bitwise_not(thick))
     if cv2.countNonZero(rest) < min_area:
@@ -125,7 +133,7 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
     else:
         part = min(parts, key=lambda r: _distance(r, cx, cy))
         if _distance(part, cx, cy) >= min(_distance(t, cx, cy) for t in thick_parts):
-            return target
+            return _without_tools(target, inside, depth, deepest, (px, py), min_area, line_up)
     if part.elongation < MIN_ELONGATION:
         return target
     if any(_end_to_end(part, t, line_up) for t in thick_parts + [_whole(thick)]):
@@ -133,6 +141,39 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
     if _contact(part, thick, int(OPEN_RADIUS * _half_width(part) + 1.0) + CONTACT_GAP) > MAX_CONTACT:
         return target  # along the thick part's side: a box's side face, not a tool against it
     return steps.shifted(part, x, y)
+
+
+def _without_tools(target: steps.Region, inside: np.ndarray, depth: np.ndarray, deepest: float,
+                   point, min_area: float, line_up) -> steps.Region:
+    """``target`` less the thin tools against the thick object that holds ``point`` (in the
+    target's box): what an opening by a disc of a fraction of the thick part's depth takes away,
+    when it is long and thin, not in line with the thick part (a handle, a shaft) and not along
+    its side (its side face); else ``target``."""
+    radius = OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0
+    core = cv2.compare(depth, radius, cv2.CMP_GE)
+    if cv2.countNonZero(core) == 0:
+        return target
+    reach = cv2.distanceTransform(cv2.bitwise_not(core), cv2.DIST_L2, 3)
+    thick = cv2.bitwise_and(cv2.compare(reach, radius, cv2.CMP_LE), inside)
+    rest = cv2.morphologyEx(cv2.bitwise_and(inside, cv2.bitwise_not(thick)), cv2.MORPH_OPEN, SQUARE)
+    tools = [r for r in steps.contour_regions(rest, min_area) if r.elongation >= MIN_ELONGATION]
+    thick_parts = steps.contour_regions(thick, min_area)
+    if not tools or not thick_parts:
+        return target
+    holder = _nearest(thick_parts, *point)
+    for tool in tools:
+        if _end_to_end(tool, holder, line_up) or _end_to_end(tool, _whole(thick), line_up):
+            return target  # a handle, a shaft or a blade of the object
+        if _contact(tool, thick, int(OPEN_RADIUS * _half_width(tool) + 1.0) + CONTACT_GAP) > MAX_CONTACT:
+            return target  # along the thick part's side: its side face
+    kept = inside.copy()
+    cv2.drawContours(kept, [t.contour for t in tools], -1, 0, thickness=cv2.FILLED)
+    kept = cv2.morphologyEx(kept, cv2.MORPH_OPEN, SQUARE)
+    parts = steps.contour_regions(kept, min_area)
+    if not parts:
+        return target
+    x, y = target.bbox[:2]
+    return steps.shifted(_nearest(parts, *point), x, y)
 
 
 def _contact(part: steps.Region, thick: np.ndarray, gap: int) -> float:
