@@ -128,9 +128,10 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     """``target``, or the learned cue's (:mod:`fastorient.vision.pixels`) target when the colour
     cues found none, or one away from the centre while the cue is sure of another object at it
     (:data:`SURE_OVERRULED`), or one that is mostly table or a part to the learned cue, or a
-    part with some table beside it (see :data:`MIN_OBJECT_SHARE` and what follows it). Asked when the colour cues found no target, or one that neither
-    covers nor is near the image centre, or whose outline is not on an edge
-    (:func:`~fastorient.vision.flood.outline_on_edge`); ``p.learned_cue`` False: ``target``."""
+    part with some table beside it (see :data:`MIN_OBJECT_SHARE` and what follows it). Asked
+    when the colour cues found no target, or one that neither covers nor is near the image
+    centre, or whose outline is not on an edge (:func:`~fastorient.vision.flood.outline_on_edge`);
+    ``p.learned_cue`` False: ``target``."""
     if not p.learned_cue:
         return target
     h, w = work.shape[:2]

@@ -35,7 +35,7 @@ when neither of the others parted it (:func:`fastorient.vision.parts.split_touch
 from __future__ import annotations
 
 import math
-from typing import Callable, Tuple
+from typing import Callable, Optional, Tuple
 
 import cv2
 import numpy as np
@@ -102,24 +102,24 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
         k = int(np.argmin((xs - cx) ** 2 + (ys - cy) ** 2))
         px, py = int(xs[k]), int(ys[k])
     deepest = float(depth.max())
-    if depth[py, px] >= OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0:
-        # the centre is well inside a thick part (deeper than the radius below): a tool against it
-        return _without_tools(target, inside, depth, deepest, (px, py), min_area, line_up)
+    # the opening that keeps what is THICKNESS_RATIO times thicker than a thin part
+    thick_radius = OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0
+    if depth[py, px] >= thick_radius:
+        # the centre is well inside a thick part: a tool against it
+        return _without_tools(target, inside, _opened(depth, inside, thick_radius)[0], (px, py),
+                              min_area, line_up)
     near = local_thickness(depth, px, py)
     by_point = deepest >= THICKNESS_RATIO * near
-    if by_point:  # the point nearest the centre is on a thin part
-        radius = OPEN_RADIUS * near + 1.0
-    else:  # on a thick part, or where a thin one meets it: the centroids decide
-        radius = OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0
-    # the opening: every pixel within ``radius`` of one at least ``radius`` deep
-    core = cv2.compare(depth, radius, cv2.CMP_GE)
-    if cv2.countNonZero(core) == 0:
+    # by_point: the point nearest the centre is on a thin part; else it is on a thick part, or
+    # where a thin one meets it, and the centroids decide
+    radius = OPEN_RADIUS * near + 1.0 if by_point else thick_radius
+    thick, reach = _opened(depth, inside, radius)
+    if thick is None:
         return target
-    reach = cv2.distanceTransform(cv2.bitwise_not(core), cv2.DIST_L2, 3)
     if by_point and reach[py, px] <= radius + 1.0:
         # the point is on the thick object's edge: it is not thin there
-        return _without_tools(target, inside, depth, deepest, (px, py), min_area, line_up)
-    thick = cv2.bitwise_and(cv2.compare(reach, radius, cv2.CMP_LE), inside)
+        return _without_tools(target, inside, _opened(depth, inside, thick_radius)[0], (px, py),
+                              min_area, line_up)
     rest = cv2.bitwise_and(inside, cv2.bitwise_not(thick))
     if cv2.countNonZero(rest) < min_area:
         return target  # nothing thin enough was taken off
@@ -133,7 +133,7 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
     else:
         part = min(parts, key=lambda r: _distance(r, cx, cy))
         if _distance(part, cx, cy) >= min(_distance(t, cx, cy) for t in thick_parts):
-            return _without_tools(target, inside, depth, deepest, (px, py), min_area, line_up)
+            return _without_tools(target, inside, thick, (px, py), min_area, line_up)
     if part.elongation < MIN_ELONGATION:
         return target
     if any(_end_to_end(part, t, line_up) for t in thick_parts + [_whole(thick)]):
@@ -143,18 +143,25 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
     return steps.shifted(part, x, y)
 
 
-def _without_tools(target: steps.Region, inside: np.ndarray, depth: np.ndarray, deepest: float,
-                   point, min_area: float, line_up) -> steps.Region:
-    """``target`` less the thin tools against the thick object that holds ``point`` (in the
-    target's box): what an opening by a disc of a fraction of the thick part's depth takes away,
-    when it is long and thin, not in line with the thick part (a handle, a shaft) and not along
-    its side (its side face); else ``target``."""
-    radius = OPEN_RADIUS * deepest / THICKNESS_RATIO + 1.0
+def _opened(depth: np.ndarray, inside: np.ndarray, radius: float):
+    """``(opening, reach)``: the opening of ``inside`` by a disc of ``radius`` (every pixel
+    within ``radius`` of one at least ``radius`` deep) and each pixel's distance from those;
+    ``(None, None)`` when no pixel is that deep."""
     core = cv2.compare(depth, radius, cv2.CMP_GE)
     if cv2.countNonZero(core) == 0:
-        return target
+        return None, None
     reach = cv2.distanceTransform(cv2.bitwise_not(core), cv2.DIST_L2, 3)
-    thick = cv2.bitwise_and(cv2.compare(reach, radius, cv2.CMP_LE), inside)
+    return cv2.bitwise_and(cv2.compare(reach, radius, cv2.CMP_LE), inside), reach
+
+
+def _without_tools(target: steps.Region, inside: np.ndarray, thick: Optional[np.ndarray], point,
+                   min_area: float, line_up) -> steps.Region:
+    """``target`` less the thin tools against the thick object that holds ``point`` (in the
+    target's box): what the opening ``thick`` (:func:`_opened`) takes away, when it is long and
+    thin, not in line with the thick part (a handle, a shaft) and not along its side (its side
+    face); else ``target``."""
+    if thick is None:
+        return target
     rest = cv2.morphologyEx(cv2.bitwise_and(inside, cv2.bitwise_not(thick)), cv2.MORPH_OPEN, SQUARE)
     tools = [r for r in steps.contour_regions(rest, min_area) if r.elongation >= MIN_ELONGATION]
     thick_parts = steps.contour_regions(thick, min_area)
