@@ -186,7 +186,7 @@ def test_training_separates_a_learnable_table_from_its_objects():
     x, y = np.concatenate(xs), np.concatenate(ys)
     model = pixel_training.train(x, y, hidden=(8,), iterations=60)
     assert pixel_training.accuracy(model, x, y) >= 0.9
-    # seeded: the same data give the same weights (make pixel-model is reproducible)
+    # deterministic: the same data give the same weights (make pixel-model is reproducible)
     again = pixel_training.train(x, y, hidden=(8,), iterations=60)
     np.testing.assert_array_equal(again.decision(x[:500]), model.decision(x[:500]))
 

@@ -12,7 +12,9 @@ Only the project's own scenes:
 Each frame gives :data:`PIXELS_PER_FRAME` object pixels (the target and every other object: the
 cue tells objects from the table, the target is chosen after) and as many table pixels, drawn
 at random, a third of each along the objects' outlines. The network is OpenCV's
-``cv2.ml.ANN_MLP`` (RPROP, symmetric sigmoid), seeded.
+``cv2.ml.ANN_MLP`` (RPROP, symmetric sigmoid). Training is deterministic: the network draws
+its first weights from an RNG of its own with a fixed seed (``cv2.setRNGSeed`` does not reach
+it), so the same samples give the same model.
 
     make pixel-model          # python bench/train_pixel_model.py
 """
@@ -118,9 +120,9 @@ def synthetic_set(border_fraction: float, n_scenes: int = SYNTHETIC_SCENES,
 
 
 def train(x: np.ndarray, y: np.ndarray, hidden: Sequence[int] = HIDDEN,
-          iterations: int = ITERATIONS, seed: int = 0) -> PixelModel:
-    """Fit the network (targets -1 table, +1 object) and return its :class:`PixelModel`."""
-    cv2.setRNGSeed(seed)
+          iterations: int = ITERATIONS) -> PixelModel:
+    """Fit the network (targets -1 table, +1 object) and return its :class:`PixelModel`; the
+    same samples give the same model (the module docstring)."""
     ann = cv2.ml.ANN_MLP_create()
     ann.setLayerSizes(np.array([x.shape[1], *hidden, 1], np.int32))
     ann.setActivationFunction(cv2.ml.ANN_MLP_SIGMOID_SYM, 1.0, 1.0)
