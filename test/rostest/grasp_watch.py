@@ -150,7 +150,17 @@ class GraspWatch:
             time.sleep(0.02)
         test.assertIn(run.get("goal_id"), self.results, f"no result message seen: {where}")
         ended = self.results[run["goal_id"]]
-        time.sleep(0.2)  # twists published before the result may still be on their way
+        # twists published before the result may still be on their way (camera_twist and the
+        # result are two connections; on a loaded machine the twist can come seconds later):
+        # wait for one stamped in [since, ended], then 0.2 s for any after it (one connection
+        # delivers in order)
+        deadline = time.monotonic() + 3.0
+        while time.monotonic() < deadline:
+            with self.lock:
+                if any(since <= stamp <= ended for _, stamp, _ in self.twists):
+                    break
+            time.sleep(0.02)
+        time.sleep(0.2)
         with self.lock:
             after = sorted((stamp, tw) for _, stamp, tw in self.twists if stamp >= since)
         before = [tw for stamp, tw in after if stamp <= ended]
