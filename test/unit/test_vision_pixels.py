@@ -236,3 +236,40 @@ def test_a_colour_target_that_took_in_table_is_replaced_only_when_the_cue_is_sur
     x, y, w, h = out.bbox
     assert (x, x + w) == ((70, 170) if taken else (55, 115))
     assert out is not colour_target if taken else out is colour_target
+
+
+def _clutter_case(monkeypatch, colour_x, near_decision):
+    """A plain table with two boxes of 30x40: the colour target C at x = ``colour_x`` (0: cut
+    by the image border), and another object N below and right of the centre (nearer it, but
+    neither covering it nor near it). The learned cue's decision is +1 over C, the given value
+    over N and -1 elsewhere (a fake map: this checks the rule, not the model)."""
+    rng = np.random.default_rng(0)
+    work = np.clip(rng.normal(120, 2.0, (160, 213, 3)), 0, 255).astype(np.uint8)
+    work[20:60, colour_x:colour_x + 30] = (200, 60, 60)              # C
+    work[90:130, 125:155] = (170, 170, 175)                          # N
+    values = np.full((160, 213), -1.0, np.float32)
+    values[20:60, colour_x:colour_x + 30] = 1.0
+    values[90:130, 125:155] = near_decision
+    monkeypatch.setattr(target, "object_values", lambda *a, **k: values)
+    colour = np.zeros((160, 213), np.uint8)
+    colour[20:60, colour_x:colour_x + 30] = 255
+    colour_target = max(target.steps.contour_regions(colour), key=lambda r: r.area)
+    return work, colour_target
+
+
+@pytest.mark.parametrize("colour_x, decision, taken", [
+    (0, 0.7, True),      # C is cut by the border: N, nearer the centre, at SURE_OVER_CUT
+    (0, 0.5, False),     # ... but not under it
+    (10, 0.7, False),    # C is whole in view: N would have to be at the centre and surer
+    (10, 1.0, False),
+])
+def test_an_object_nearer_the_centre_than_clutter_at_the_border_is_taken(
+        monkeypatch, colour_x, decision, taken):
+    assert target.SURE_OVER_CUT < 0.7 < target.SURE_OVERRULED
+    work, colour_target = _clutter_case(monkeypatch, colour_x, decision)
+    size = (work.shape[1], work.shape[0])
+    assert target.cut_by_border(colour_target, size) == (colour_x == 0)
+    out = target.second_opinion(Params(), work, work, 1.0, None, colour_target)
+    assert not target.at_centre(out, size)
+    x, y, w, h = out.bbox
+    assert (x, y) == ((125, 90) if taken else (colour_x, 20))

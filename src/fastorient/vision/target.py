@@ -120,6 +120,11 @@ SURE_PART_SHARE = 0.6
 #: of the target's colours found instead). The cue's mean decision (of about +-1.05) at which it
 #: overrules pixels that the colour cues claim.
 SURE_OVERRULED = 0.8
+#: When that colour target is also cut by the image border (clutter at the border), the learned
+#: cue's need only be nearer the centre than it (:func:`~fastorient.vision.steps.centre_rank`)
+#: and sure of it to this level: a mark on the table at the centre is what the stricter rule
+#: is for, and an object cut by the border is seldom the one that the camera is pointed at.
+SURE_OVER_CUT = 0.6
 
 
 def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
@@ -181,8 +186,15 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
 def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.ndarray,
                      size) -> bool:
     """Whether the learned target is another object than ``target``, at the image centre where
-    ``target`` is not, and the cue is sure of it (see :data:`SURE_OVERRULED`)."""
-    if at_centre(target, size) or not at_centre(learned, size):
+    ``target`` is not, and the cue is sure of it (see :data:`SURE_OVERRULED`), or only nearer
+    the centre than a ``target`` cut by the image border (see :data:`SURE_OVER_CUT`)."""
+    if at_centre(target, size):
+        return False
+    cut = cut_by_border(target, size)
+    if cut:
+        if steps.centre_rank(learned, size) >= steps.centre_rank(target, size):
+            return False
+    elif not at_centre(learned, size):
         return False
     lx, ly, lw, lh = learned.bbox
     tx, ty, tw, th = target.bbox
@@ -193,7 +205,8 @@ def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.nda
                                  steps.contour_roi(target)[y0 - ty:y1 - ty, x0 - tx:x1 - tx])
         if cv2.countNonZero(shared) > 0:
             return False
-    return cv2.mean(values[ly:ly + lh, lx:lx + lw], roi)[0] >= SURE_OVERRULED
+    sure = cv2.mean(values[ly:ly + lh, lx:lx + lw], roi)[0]
+    return sure >= (SURE_OVER_CUT if cut else SURE_OVERRULED)
 
 
 #: A target that reaches the border (its colour left out of the background) may cover up to
@@ -252,6 +265,12 @@ def stands_out_at(work: np.ndarray, region: steps.Region, rgb: np.ndarray, scale
         return stands_out(work, inside, region.bbox)
     grown = cv2.resize(inside, (int(round(w * f)), int(round(h * f))), interpolation=cv2.INTER_NEAREST)
     return stands_out(view, np.ascontiguousarray(grown[:bh, :bw]), (bx, by, bw, bh))
+
+
+def cut_by_border(region: steps.Region, size) -> bool:
+    """Whether ``region``'s bounding box reaches an edge of the image."""
+    x, y, w, h = region.bbox
+    return x <= 0 or y <= 0 or x + w >= size[0] or y + h >= size[1]
 
 
 def at_centre(region: steps.Region, size) -> bool:
