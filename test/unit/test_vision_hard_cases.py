@@ -213,3 +213,38 @@ def test_a_dark_box_at_the_centre_is_found_over_clutter_in_a_corner(seed):
     assert det.found
     assert _iou(det.mask, masks[0]) >= 0.5
     assert _error_deg(det, truth) <= 10
+
+
+def _two_colour_case(rings):
+    """Working scale, a gray table: blue blades from the centre to the right, and red at their
+    left end: two rings either side of the blades' axis (scissors, one object), or two boxes
+    either side of the blades' middle (two objects against a tool)."""
+    rng = np.random.default_rng(0)
+    work = np.clip(rng.normal(130, 2.0, (160, 213, 3)), 0, 255).astype(np.uint8)
+    red = np.zeros((160, 213), np.uint8)
+    if rings:
+        for dy in (-13, 13):
+            cv2.circle(red, (100, 80 + dy), 12, 255, -1)
+        blades = np.array([[106, 76], [205, 78], [205, 82], [106, 84]], np.int32)
+    else:
+        red[52:75, 120:160] = 255
+        red[85:108, 120:160] = 255
+        blades = np.array([[96, 76], [200, 76], [200, 84], [96, 84]], np.int32)
+    blue = np.zeros_like(red)
+    cv2.fillConvexPoly(blue, blades, 255)
+    blue[red > 0] = 0
+    work[red > 0], work[blue > 0] = (200, 40, 40), (40, 60, 200)
+    union = max(steps.contour_regions(cv2.bitwise_or(red, blue), 30), key=lambda r: r.area)
+    return work, union
+
+
+@pytest.mark.parametrize("rings", [True, False])
+def test_two_rings_beyond_the_blades_end_are_one_object(monkeypatch, rings):
+    """Neither ring alone lies on the blades' axis, but the two together lie past their end:
+    one object, not split by colour. Two boxes beside the blades' middle are still split off."""
+    work, union = _two_colour_case(rings)
+    assert parts._split_by_colour(work, union, 30, (213, 160), 3) is not None
+    out = parts.split_touching(work, union, 30, (213, 160), 3)
+    assert (out is union) == rings
+    monkeypatch.setattr(parts, "_wholes_end_to_end", lambda a, b: False)
+    assert parts.split_touching(work, union, 30, (213, 160), 3) is not union

@@ -5,7 +5,8 @@ region, whose axis is neither object's. A region is split when its pixels fall i
 different chromaticities (brightness left out, so that shading and highlights never split an
 object) and the two parts do not line up: the parts of one two-coloured object (a screwdriver's
 handle and shaft, scissors' rings and blades, a knife's handle and blade) lie along one axis,
-two touching objects do not. A part enclosed by the other (a label, a logo) is never split off.
+two touching objects do not. A colour in several pieces (scissors' two rings, neither on the
+blades' axis) lines up when all of it lies past the other colour's end. A part enclosed by the other (a label, a logo) is never split off.
 The part nearest the image centre is then the target. Touching objects of one colour are cut
 by their outline instead (:mod:`fastorient.vision.cut`), and a thin tool at the centre that
 neither parts from a thicker object is opened off it (:mod:`fastorient.vision.thin`).
@@ -21,7 +22,7 @@ import numpy as np
 from fastorient.vision import steps
 from fastorient.vision.cut import cut_touching
 from fastorient.vision.kernels import ellipse
-from fastorient.vision.thin import MIN_SOLIDITY_TO_SPLIT, thin_part
+from fastorient.vision.thin import MIN_SOLIDITY_TO_SPLIT, end_to_end, thin_part, whole_region
 
 #: Two chromaticities closer than this (rg chromaticity, times 255) are one colour.
 MIN_CHROMA_DISTANCE = 40.0
@@ -72,6 +73,13 @@ def _line_up(a: steps.Region, b: steps.Region) -> bool:
     c, s = math.cos(p.orientation), -math.sin(p.orientation)   # image y points down
     dx, dy = q.centroid[0] - p.centroid[0], q.centroid[1] - p.centroid[1]
     return abs(-s * dx + c * dy) <= LINE_UP_MINOR * max(p.minor_axis, 1.0)
+
+
+def _wholes_end_to_end(a: steps.Region, b: steps.Region) -> bool:
+    """Whether all of one colour lies beyond an end of all of the other, on its axis (the two
+    rings of scissors past the blades: neither ring alone lies on the blades' axis)."""
+    p, q = (a, b) if a.elongation >= b.elongation else (b, a)
+    return end_to_end(p, q, _line_up)
 
 
 def _enclosed(inner: steps.Region, outer: steps.Region) -> bool:
@@ -151,6 +159,7 @@ def _split_by_colour(work, target, min_area, image_size, open_kernel) -> Optiona
     second = cv2.compare(cv2.transform(roi, plane), 128, cv2.CMP_GT)
     kernel = ellipse(open_kernel)
     found: List[steps.Region] = []
+    wholes: List[steps.Region] = []
     for colour in (cv2.bitwise_not(second), second):
         part_mask = cv2.bitwise_and(inside, colour)
         part_mask = cv2.morphologyEx(part_mask, cv2.MORPH_OPEN, kernel)
@@ -158,8 +167,9 @@ def _split_by_colour(work, target, min_area, image_size, open_kernel) -> Optiona
         if part is None:
             return target
         found.append(part)
+        wholes.append(whole_region(part_mask))
     a, b = found
-    if _line_up(a, b) or _enclosed(a, b) or _enclosed(b, a):
+    if _line_up(a, b) or _wholes_end_to_end(*wholes) or _enclosed(a, b) or _enclosed(b, a):
         return target
     cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
     best = min(found, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)

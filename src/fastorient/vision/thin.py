@@ -136,7 +136,7 @@ def thin_part(target: steps.Region, min_area: float, image_size: Tuple[int, int]
             return _without_tools(target, inside, thick, (px, py), min_area, line_up)
     if part.elongation < MIN_ELONGATION:
         return target
-    if any(_end_to_end(part, t, line_up) for t in thick_parts + [_whole(thick)]):
+    if any(end_to_end(part, t, line_up) for t in thick_parts + [whole_region(thick)]):
         return target  # a handle, a bowl, or a pair of rings (scissors, forceps)
     if _contact(part, thick, int(OPEN_RADIUS * _half_width(part) + 1.0) + CONTACT_GAP) > MAX_CONTACT:
         return target  # along the thick part's side: a box's side face, not a tool against it
@@ -169,7 +169,7 @@ def _without_tools(target: steps.Region, inside: np.ndarray, thick: Optional[np.
         return target
     holder = _nearest(thick_parts, *point)
     for tool in tools:
-        if _end_to_end(tool, holder, line_up) or _end_to_end(tool, _whole(thick), line_up):
+        if end_to_end(tool, holder, line_up) or end_to_end(tool, whole_region(thick), line_up):
             return target  # a handle, a shaft or a blade of the object
         if _contact(tool, thick, int(OPEN_RADIUS * _half_width(tool) + 1.0) + CONTACT_GAP) > MAX_CONTACT:
             return target  # along the thick part's side: its side face
@@ -198,7 +198,7 @@ def _half_width(part: steps.Region) -> float:
     return float(cv2.distanceTransform(inside, cv2.DIST_L2, 3).max())
 
 
-def _whole(mask: np.ndarray) -> steps.Region:
+def whole_region(mask: np.ndarray) -> steps.Region:
     """All of ``mask`` as one region (its shape from its moments): two rings as one."""
     m = cv2.moments(mask, binaryImage=True)
     orientation, major, minor = steps.shape_from_moments(m)
@@ -207,7 +207,7 @@ def _whole(mask: np.ndarray) -> steps.Region:
                         major_axis=major, minor_axis=minor)
 
 
-def _end_to_end(part: steps.Region, other: steps.Region, line_up) -> bool:
+def end_to_end(part: steps.Region, other: steps.Region, line_up) -> bool:
     """Whether ``other`` lines up with ``part`` beyond one of its ends (a bowl past a spoon's
     handle), not beside it (two boxes either side of a tool, whose centroid is on its axis)."""
     if not line_up(part, other):
