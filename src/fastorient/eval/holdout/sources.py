@@ -8,7 +8,8 @@ Two pools that share no source (``test_eval_holdout`` checks it):
   torus), plus tools built here from primitives (rods, knives, scissors, forceps, ...; see
   :mod:`fastorient.eval.holdout.designs`);
 - ``tuning``: the project's own procedural table textures
-  (:func:`fastorient.sim.backgrounds.surface_texture`), photographs of the same packages that the
+  (:func:`fastorient.sim.backgrounds.surface_texture`, and the paving, gravel and printed page of
+  :mod:`fastorient.eval.holdout.textures`), photographs of the same packages that the
   held-out pool does not use, and the project's own objects
   (:data:`fastorient.sim.objects.OBJECTS`), recoloured.
 
@@ -84,19 +85,22 @@ _CLOUDS = ("pybullet_data:heightmaps/wm_height_out.png", None, 0.8)
 _VESSELS = ("skimage:microaneurysms.png", None, 0.4)
 _TISSUE = ("skimage:ihc.png", None, 0.5)
 _STARS = ("skimage:hubble_deep_field.jpg", None, 0.6)
+_PAGE = ("generated:page", None, 0.45)
+_PAVING = ("generated:paving", None, 0.8)
+_GRAVEL = ("generated:gravel", None, 0.5)
 TUNING_TABLES = {
     "gray": [("procedural:desk", None, 0.5), ("procedural:open_lab", None, 0.5),
              ("procedural:beige", None, 0.5), ("procedural:dark", None, 0.4),
-             _TERRAIN, _CLOUDS, _VESSELS],
+             _TERRAIN, _CLOUDS, _VESSELS, _PAVING, _GRAVEL],
     "bright": [("procedural:white", None, 0.5), ("procedural:beige", None, 0.5),
-               ("procedural:desk", None, 0.5), _CLOUDS, _TISSUE, _VESSELS],
+               ("procedural:desk", None, 0.5), _CLOUDS, _TISSUE, _VESSELS, _PAGE],
     "dark": [("procedural:dark", None, 0.4), ("procedural:desk", None, 0.5),
-             ("procedural:open_lab", None, 0.5), _TERRAIN, _STARS, _TISSUE],
+             ("procedural:open_lab", None, 0.5), _TERRAIN, _STARS, _TISSUE, _GRAVEL],
     "textured": [("procedural:beige", None, 0.5), ("procedural:open_lab", None, 0.5),
                  ("procedural:desk", None, 0.5), ("procedural:white", None, 0.5),
                  ("procedural:dark", None, 0.4), _TERRAIN, _TISSUE, _STARS,
                  ("skimage:retina.jpg", (300, 300, 700, 600), 0.6),
-                 ("skimage:astronaut.png", (0, 0, 120, 200), 0.5)],
+                 ("skimage:astronaut.png", (0, 0, 120, 200), 0.5), _PAVING, _PAGE],
 }
 
 #: The look each table family is shown with (drawn from these).
@@ -166,6 +170,9 @@ def _source_rgb(source: str) -> np.ndarray:
     if kind == "procedural":
         from fastorient.sim.backgrounds import surface_texture
         return surface_texture(name)
+    if kind == "generated":
+        from fastorient.eval.holdout.textures import generated_texture
+        return generated_texture(name)
     img = cv2.imread(str(source_path(source)), cv2.IMREAD_COLOR)
     if img is None:
         raise FileNotFoundError(source)
