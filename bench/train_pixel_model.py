@@ -41,8 +41,9 @@ def main(argv=None) -> int:
     print(f"{len(y)} pixels ({y.mean():.1%} object) from the tuning pool, seed "
           f"{pt.TRAINING_SEED}, {time.time() - t0:.0f} s")
     xs, ys = pt.synthetic_set(Params().border_fraction)
-    print(f"{len(ys)} pixels ({ys.mean():.1%} object) from {pt.SYNTHETIC_SCENES} generated scenes "
-          f"and {pt.EMPTY_PER_BACKGROUND} empty tables per background")
+    print(f"{len(ys)} pixels ({ys.mean():.1%} object) from {pt.SYNTHETIC_SCENES} generated scenes, "
+          f"{pt.GRAY_PER_BACKGROUND} of gray objects on {', '.join(pt.GRAY_BACKGROUNDS)} and "
+          f"{pt.EMPTY_PER_BACKGROUND} empty tables per background")
     x, y = np.concatenate([x, xs]), np.concatenate([y, ys])
     t0 = time.time()
     model = pt.train(x, y)

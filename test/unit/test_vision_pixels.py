@@ -169,6 +169,17 @@ def test_training_reads_the_tuning_pool_only():
         pixel_training.training_set([Case()], 0.05)
 
 
+def test_the_generated_set_has_gray_objects_on_the_desk_besides_empty_tables():
+    """Empty tables give table pixels only; the gray-object scenes on the desk add objects."""
+    assert pixel_training.GRAY_BACKGROUNDS == ("desk",)
+    x0, y0 = pixel_training.synthetic_set(0.05, n_scenes=0, n_empty=1, n_gray=0)
+    x, y = pixel_training.synthetic_set(0.05, n_scenes=0, n_empty=1, n_gray=2)
+    assert len(y0) > 0 and y0.sum() == 0
+    gray = len(y) - len(y0)   # two frames of up to PIXELS_PER_FRAME object and table pixels each
+    assert 0 < gray <= 4 * pixel_training.PIXELS_PER_FRAME
+    assert y.sum() > 0.3 * gray
+
+
 def test_training_separates_a_learnable_table_from_its_objects():
     """A few generated scenes, a small network: the pixels it was fitted on come out right."""
     rng = np.random.default_rng(0)
