@@ -6,7 +6,8 @@ different chromaticities (brightness left out, so that shading and highlights ne
 object) and the two parts do not line up: the parts of one two-coloured object (a screwdriver's
 handle and shaft, scissors' rings and blades, a knife's handle and blade) lie along one axis,
 two touching objects do not. A colour in several pieces (scissors' two rings, neither on the
-blades' axis) lines up when all of it lies past the other colour's end. A part enclosed by the other (a label, a logo) is never split off.
+blades' axis) lines up when all of it lies past the other colour's end. A part enclosed by the
+other (a label, a logo) is never split off.
 The part nearest the image centre is then the target. Touching objects of one colour are cut
 by their outline instead (:mod:`fastorient.vision.cut`), and a thin tool at the centre that
 neither parts from a thicker object is opened off it (:mod:`fastorient.vision.thin`).
@@ -159,7 +160,7 @@ def _split_by_colour(work, target, min_area, image_size, open_kernel) -> Optiona
     second = cv2.compare(cv2.transform(roi, plane), 128, cv2.CMP_GT)
     kernel = ellipse(open_kernel)
     found: List[steps.Region] = []
-    wholes: List[steps.Region] = []
+    masks: List[np.ndarray] = []
     for colour in (cv2.bitwise_not(second), second):
         part_mask = cv2.bitwise_and(inside, colour)
         part_mask = cv2.morphologyEx(part_mask, cv2.MORPH_OPEN, kernel)
@@ -167,9 +168,10 @@ def _split_by_colour(work, target, min_area, image_size, open_kernel) -> Optiona
         if part is None:
             return target
         found.append(part)
-        wholes.append(whole_region(part_mask))
+        masks.append(part_mask)
     a, b = found
-    if _line_up(a, b) or _wholes_end_to_end(*wholes) or _enclosed(a, b) or _enclosed(b, a):
+    if (_line_up(a, b) or _enclosed(a, b) or _enclosed(b, a)
+            or _wholes_end_to_end(*(whole_region(m) for m in masks))):
         return target
     cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
     best = min(found, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)

@@ -226,5 +226,5 @@ def _nearest(parts, px: int, py: int) -> steps.Region:
     return max(parts, key=lambda r: cv2.pointPolygonTest(r.contour, (float(px), float(py)), True))
 
 
-__all__ = ["thin_part", "local_thickness", "THICKNESS_RATIO", "OPEN_RADIUS", "MIN_ELONGATION",
-           "END_SHARE", "MAX_CONTACT"]
+__all__ = ["thin_part", "local_thickness", "end_to_end", "whole_region", "THICKNESS_RATIO",
+           "OPEN_RADIUS", "MIN_ELONGATION", "END_SHARE", "MAX_CONTACT"]
