@@ -19,14 +19,14 @@ the table's texture; this step needs neither, and runs after it.
 """
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Optional, Sequence
 
 import cv2
 import numpy as np
 
 from fastorient.vision import steps
 from fastorient.vision.background import band_index
-from fastorient.vision.foreground import _percentile, chroma_gradient, edge_gradient
+from fastorient.vision.foreground import Edges, _percentile, chroma_gradient, edge_gradient
 from fastorient.vision.kernels import SQUARE, ellipse
 
 #: The target is flooded when less than this share of its outline lies on an edge.
@@ -66,13 +66,16 @@ def edge_share(grad: np.ndarray, threshold: float, filled: np.ndarray, box) -> f
     return cv2.countNonZero(cv2.bitwise_and(on_edge, ring)) / n_ring
 
 
-def outline_on_edge(work: np.ndarray, target: steps.Region, border_fraction: float) -> bool:
+def outline_on_edge(work: np.ndarray, target: steps.Region, border_fraction: float,
+                    edges: Optional[Edges] = None) -> bool:
     """Whether :data:`MIN_EDGE_SHARE` of ``target``'s outline lies on an edge, in the gray level
-    or in colour alone (a hue step of the same brightness: a pink mug on brown wood)."""
+    or in colour alone (a hue step of the same brightness: a pink mug on brown wood).
+    ``edges``: :func:`~fastorient.vision.foreground.edge_gradient` of ``work`` when the caller
+    has it."""
     inside = steps.contour_roi(target)
     if cv2.countNonZero(inside) == 0:
         return True
-    grad, threshold = edge_gradient(work, border_fraction)
+    grad, threshold = edges or edge_gradient(work, border_fraction)
     if edge_share(grad, threshold, inside, target.bbox) >= MIN_EDGE_SHARE:
         return True
     return edge_share(*chroma_gradient(work, border_fraction), inside, target.bbox) >= MIN_EDGE_SHARE
@@ -88,7 +91,8 @@ def complete_by_flood(work: np.ndarray, target: steps.Region, border_fraction: f
 
 
 def flood(work: np.ndarray, target: steps.Region, border_fraction: float,
-          max_area: float, others: Sequence[steps.Region] = ()) -> steps.Region:
+          max_area: float, others: Sequence[steps.Region] = (),
+          edges: Optional[Edges] = None) -> steps.Region:
     """The region a watershed from ``target`` floods, or ``target`` (see the module's docstring).
 
     Args:
@@ -99,6 +103,7 @@ def flood(work: np.ndarray, target: steps.Region, border_fraction: float,
         max_area: the largest completed region, pixels.
         others: regions that are not the target (what :func:`~fastorient.vision.parts.split_touching`
             cut off it): seeds of the other flood, as the border band is.
+        edges: as for :func:`outline_on_edge`.
 
     Returns:
         A region with contour in ``work``'s coordinates: ``target`` when the flooded region is
@@ -108,7 +113,7 @@ def flood(work: np.ndarray, target: steps.Region, border_fraction: float,
     n_inside = cv2.countNonZero(inside)
     if n_inside == 0:
         return target
-    grad, _ = edge_gradient(work, border_fraction)
+    grad = (edges or edge_gradient(work, border_fraction))[0]
     height, width = grad.shape
     band = max(2, int(round(border_fraction * min(height, width))))
     markers = np.zeros((height, width), np.int32)

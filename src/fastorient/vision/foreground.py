@@ -246,8 +246,11 @@ EDGE_PERCENTILE = 95.0
 EDGE_MIN = 6.0
 
 
-def edge_gradient(rgb: np.ndarray, border_fraction: float,
-                  smooth: bool = True) -> Tuple[np.ndarray, float]:
+#: The edge cue's ``(gradient, threshold)`` of an image (:func:`edge_gradient`).
+Edges = Tuple[np.ndarray, float]
+
+
+def edge_gradient(rgb: np.ndarray, border_fraction: float, smooth: bool = True) -> Edges:
     """The edge cue's gradient image and its threshold: ``(gradient, threshold)``.
 
     The gray level (3x3 box-smoothed unless not ``smooth``), its 3x3 morphological gradient

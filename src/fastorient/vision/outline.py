@@ -20,7 +20,7 @@ import cv2
 import numpy as np
 
 from fastorient.vision import steps
-from fastorient.vision.foreground import SHADOW_REACH, darker_table, edge_gradient
+from fastorient.vision.foreground import SHADOW_REACH, Edges, darker_table, edge_gradient
 from fastorient.vision.kernels import ellipse
 
 #: The enclosed region must hold this share of the target's pixels ...
@@ -47,7 +47,8 @@ INSET = 5
 
 
 def complete_by_outline(work: np.ndarray, target: steps.Region, border_fraction: float,
-                        close_kernel: int, max_area: float, models=()) -> steps.Region:
+                        close_kernel: int, max_area: float, models=(),
+                        edges: Optional[Edges] = None) -> steps.Region:
     """``target``, or the region that the outline around it encloses, with its own pixels.
 
     The outlines are those of :func:`~fastorient.vision.foreground.edge_mask` (its threshold,
@@ -63,6 +64,8 @@ def complete_by_outline(work: np.ndarray, target: steps.Region, border_fraction:
         max_area: the largest completed region, pixels; a larger one is left alone.
         models: the background models (:func:`~fastorient.vision.steps.background_models`),
             which tell a cast shadow from a part of the object; none: no such test.
+        edges: :func:`~fastorient.vision.foreground.edge_gradient` of ``work`` when the caller
+            has it (computed here otherwise).
 
     Returns:
         A region (with contour) in ``work``'s coordinates: ``target`` itself when no outline
@@ -74,14 +77,14 @@ def complete_by_outline(work: np.ndarray, target: steps.Region, border_fraction:
     n_inside = cv2.countNonZero(inside)
     if n_inside == 0 or not _may_grow(work, target.bbox, n_inside, border_fraction):
         return target
-    grad, threshold = edge_gradient(work, border_fraction)
+    grad, threshold = edges or edge_gradient(work, border_fraction)
     height, width = grad.shape
-    _, edges = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
-    edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, ellipse(close_kernel))
+    _, on_edge = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
+    on_edge = cv2.morphologyEx(on_edge, cv2.MORPH_CLOSE, ellipse(close_kernel))
     # the outlines, holes filled, are the outer contours; the one around the target is cut out
     # with a margin for the opening
     k = close_kernel + 2
-    contours, _ = cv2.findContours(edges, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    contours, _ = cv2.findContours(on_edge, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     for contour in contours:
         bx, by, bw, bh = cv2.boundingRect(contour)
         if (bx > x or by > y or bx + bw < x + w or by + bh < y + h

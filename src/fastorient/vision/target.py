@@ -87,15 +87,16 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
     if target is None:
         return second_opinion(p, rgb, work, scale, search, None, models), candidates
     max_area = p.pixels(p.max_area_fraction, n_pixels)
-    whole = complete_by_outline(work, target, p.border_fraction, close, max_area, models)
+    edges = edge_gradient(work, p.border_fraction)  # once, for the three steps below
+    whole = complete_by_outline(work, target, p.border_fraction, close, max_area, models, edges)
     target = split_touching(work, whole, min_area, size, close)
-    if outline_on_edge(work, target, p.border_fraction):
+    if outline_on_edge(work, target, p.border_fraction, edges):
         if at_centre(target, size):
             return target, candidates
     else:
         # the parts cut off the target are not flooded (the whole is drawn under the target's seed)
         others = [whole] if target is not whole else []
-        target = flood(work, target, p.border_fraction, max_area, others)
+        target = flood(work, target, p.border_fraction, max_area, others, edges)
     return second_opinion(p, rgb, work, scale, search, target, models), candidates
 
 
