@@ -96,6 +96,31 @@ def test_scenes_are_deterministic_in_the_seed():
         make_scene("nope", "holdout", 0, 0)
 
 
+@pytest.mark.parametrize("pool", ["tuning", "holdout"])
+def test_a_board_larger_than_the_view_is_seen_from_above_its_top(pool):
+    """The board's size is set in views at the table: the camera stands its sampled height
+    (18-28 cm) above the board's top, and the board stays thin (its top under 13 cm)."""
+    from fastorient.eval.holdout.geometry import world_points
+    for cls in ("larger_than_view", "covers_view"):
+        for i in range(20):
+            sc = make_scene(cls, pool, 0, i)
+            top = float(world_points(sc["objects"][0])[:, 2].max())
+            assert top < 0.13, (cls, i, sc["objects"][0]["name"], top)
+            assert sc["camera"]["position"][2] - top >= 0.18 * 0.86, (cls, i)  # tilt <= 30 deg
+
+
+def test_a_stretched_board_keeps_at_most_twice_its_thickness():
+    from fastorient.eval.holdout import designs as D
+    from fastorient.sim.objects import OBJECTS
+
+    def thickness(obj):
+        return max(p["pos"][2] + p["size"][2] / 2 for p in obj["parts"] if p["shape"] == "box")
+    own = thickness(D.project_object(np.random.default_rng(0), "sponge", "natural", 0.1, None, (1, 1)))
+    board = D.project_object(np.random.default_rng(0), "sponge", "natural", 0.6, 0.3, None)
+    assert "sponge" in OBJECTS and own > 0
+    assert thickness(board) <= D.BOARD_THICKNESS_SCALE * own * 1.05
+
+
 def test_tiny_render_truth():
     pytest.importorskip("pybullet")
     from fastorient.eval.holdout.render import Renderer

@@ -187,6 +187,13 @@ def mesh_object(rng, name: str, material: str, length: float) -> dict:
 
 
 # ------------------------------------------------------------------ tuning objects (the project's)
+#: An object stretched to a length and a width (a board larger than the view) keeps at most this
+#: many times its own thickness. Scaled as a whole, a sponge or a box stretched past the view
+#: stood 15-30 cm tall; the camera, lifted clear of it, saw its top face from so near that the
+#: face covered the whole view (9 of the tuning pool's 60 "larger than the view" scenes).
+BOARD_THICKNESS_SCALE = 2.0
+
+
 def project_object(rng, name: str, material: str, length: float, width: float | None = None,
                    scale_range=(0.6, 2.0)) -> dict:
     """The project's object ``name`` scaled to ``length`` m and recoloured with ``material``
@@ -208,15 +215,17 @@ def project_object(rng, name: str, material: str, length: float, width: float | 
     s = length / ex if ex > 0 else 1.0
     if scale_range is not None:  # a mug stays a mug: at most twice its own size
         s = float(np.clip(s, *scale_range))
-    # width: stretch across (boxes only keep their shape exactly; the scale is per part axis)
+    # width: stretch across (boxes only keep their shape exactly; the scale is per part axis),
+    # and the thickness at most BOARD_THICKNESS_SCALE times its own
     sy = (width / ey if width else s) if ey > 0 else s
+    sz = min(s, BOARD_THICKNESS_SCALE)
     tones = ("bright", "dark")
     for k, p in enumerate(obj["parts"]):
         if p["shape"] == "box" and width:
             rot = np.abs(quat_matrix(p["orn"]))
-            scale_obj = np.array([s, sy, s])
+            scale_obj = np.array([s, sy, sz])
             p["size"] = [float(v) for v in np.asarray(p["size"]) * (rot.T @ scale_obj)]
-            p["pos"] = [p["pos"][0] * s, p["pos"][1] * sy, p["pos"][2] * s]
+            p["pos"] = [p["pos"][0] * s, p["pos"][1] * sy, p["pos"][2] * sz]
         else:
             p["size"] = [v * s for v in p["size"]]
             p["pos"] = [v * s for v in p["pos"]]

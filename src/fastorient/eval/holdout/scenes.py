@@ -224,6 +224,9 @@ def make_scene(cls: str, pool: str, seed: int, index: int) -> dict:
         tall = _place(_object(rng, pool, _kinds(pool, "tall"), _pick(rng, ["colour", "gray", "white"]),
                               length * 0.8), centre, rng.uniform(-math.pi, math.pi))
         objects.append(touch(target, tall, rng.normal(size=2), gap=rng.uniform(0.02, 0.05)))
+    if cls in ("larger_than_view", "covers_view"):
+        # the board's size is in views at the table: the camera's height counts from its top
+        _clear_of_objects(camera, objects, margin=float(camera["position"][2]))
     _clear_of_objects(camera, objects)
     return {"id": f"{pool}-{cls}-{seed}-{index:04d}", "cls": cls, "pool": pool, "seed": int(seed),
             "index": int(index), "table": table, "camera": camera, "light": light,
