@@ -97,8 +97,38 @@ def test_the_exported_weights_give_opencvs_outputs(tmp_path):
                                   model.decision(x))
 
 
+def test_the_ensemble_is_the_mean_of_its_networks_and_reads_a_file_of_one(tmp_path):
+    rng = np.random.default_rng(1)
+    x = rng.normal(0, 1, (300, len(pixels.FEATURES))).astype(np.float32)
+
+    def network(seed):
+        r = np.random.default_rng(seed)
+        return pixels.PixelModel(np.ones(len(pixels.FEATURES)), np.zeros(len(pixels.FEATURES)),
+                                 [(r.normal(0, 1, (len(pixels.FEATURES), 5)), r.normal(0, 1, 5)),
+                                  (r.normal(0, 1, (5, 1)), r.normal(0, 1, 1))], 1.0, 0.0)
+    a, b = network(0), network(1)
+    ensemble = pixels.PixelEnsemble([a, b])
+    np.testing.assert_allclose(ensemble.decision(x), (a.decision(x) + b.decision(x)) / 2, atol=1e-6)
+    assert not np.allclose(a.decision(x), b.decision(x))
+    ensemble.save(tmp_path / "e.npz")
+    again = pixels.PixelEnsemble.load(tmp_path / "e.npz")
+    assert len(again.members) == 2
+    np.testing.assert_array_equal(again.decision(x), ensemble.decision(x))
+    a.save(tmp_path / "one.npz")
+    one = pixels.PixelEnsemble.load(tmp_path / "one.npz")
+    assert len(one.members) == 1
+    np.testing.assert_array_equal(one.decision(x), a.decision(x))
+    with pytest.raises(ValueError):
+        pixels.PixelEnsemble([])
+
+
+def test_the_shipped_model_is_an_ensemble_of_the_training_draws():
+    from fastorient.eval.holdout import pixel_training
+    assert len(pixels.default_model().members) == len(pixel_training.DRAW_SEEDS) > 1
+
+
 def test_a_model_of_other_features_is_refused():
-    m = pixels.default_model()
+    m = pixels.default_model().members[0]
     with pytest.raises(ValueError, match="make pixel-model"):
         pixels.PixelModel(m.in_scale, m.in_shift, m.layers, m.out_scale, m.out_shift,
                           features=pixels.FEATURES[:-1] + ("other",))
@@ -167,6 +197,26 @@ def test_training_reads_the_tuning_pool_only():
         meta = {"id": "holdout-gray_on_gray-0-0000", "pool": "holdout"}
     with pytest.raises(ValueError, match="tuning pool"):
         pixel_training.training_set([Case()], 0.05)
+
+
+def test_training_leaves_out_frames_that_show_next_to_no_table():
+    """A frame whose objects cover the view teaches nothing of the table; one beside it does."""
+    def case(cover):
+        rgb = np.random.default_rng(0).integers(90, 110, (480, 640, 3)).astype(np.uint8)
+        target = np.zeros((480, 640), bool)
+        target[:, :int(640 * cover)] = True
+        rgb[target] = (200, 60, 40)
+
+        class Case:
+            cls, meta = "larger_than_view", {"id": "tuning-larger_than_view-1-0000", "pool": "tuning"}
+        Case.rgb, Case.target, Case.other = rgb, target, np.zeros_like(target)
+        return Case()
+    x, y = pixel_training.training_set([case(0.5)], 0.05)
+    assert len(y) > 0 and 0.3 < y.mean() < 0.7
+    x, y = pixel_training.training_set([case(0.5), case(0.99)], 0.05)
+    assert len(y) == len(pixel_training.training_set([case(0.5)], 0.05)[1])
+    with pytest.raises(ValueError, match="no training frames"):
+        pixel_training.training_set([case(0.99)], 0.05)
 
 
 def test_the_generated_set_has_gray_objects_on_the_desk_besides_empty_tables():

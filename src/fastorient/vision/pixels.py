@@ -148,21 +148,30 @@ class PixelModel:
         scale_out = ann.getWeights(n).ravel()
         return cls(scale_in[0::2], scale_in[1::2], layers, scale_out[0], scale_out[1])
 
+    def arrays(self, prefix: str = "") -> dict:
+        """The weights as named arrays (the layout of :meth:`save`), names after ``prefix``."""
+        arrays = {f"{prefix}w{i}": wb[0] for i, wb in enumerate(self.layers)}
+        arrays.update({f"{prefix}b{i}": wb[1] for i, wb in enumerate(self.layers)})
+        arrays.update({f"{prefix}in_scale": self.in_scale, f"{prefix}in_shift": self.in_shift,
+                       f"{prefix}out": np.array([self.out_scale, self.out_shift], np.float32),
+                       f"{prefix}features": np.array(self.features)})
+        return arrays
+
+    @classmethod
+    def from_arrays(cls, f, prefix: str = "") -> "PixelModel":
+        n = sum(1 for k in f if k.startswith(f"{prefix}w") and k[len(prefix) + 1:].isdigit())
+        layers = [(f[f"{prefix}w{i}"], f[f"{prefix}b{i}"]) for i in range(n)]
+        out = f[f"{prefix}out"]
+        return cls(f[f"{prefix}in_scale"], f[f"{prefix}in_shift"], layers, out[0], out[1],
+                   tuple(str(s) for s in f[f"{prefix}features"]))
+
     def save(self, path) -> None:
-        arrays = {f"w{i}": wb[0] for i, wb in enumerate(self.layers)}
-        arrays.update({f"b{i}": wb[1] for i, wb in enumerate(self.layers)})
-        np.savez_compressed(path, in_scale=self.in_scale, in_shift=self.in_shift,
-                            out=np.array([self.out_scale, self.out_shift], np.float32),
-                            features=np.array(self.features), **arrays)
+        np.savez_compressed(path, **self.arrays())
 
     @classmethod
     def load(cls, path) -> "PixelModel":
         with np.load(path, allow_pickle=False) as f:
-            n = sum(1 for k in f.files if k.startswith("w"))
-            layers = [(f[f"w{i}"], f[f"b{i}"]) for i in range(n)]
-            out = f["out"]
-            return cls(f["in_scale"], f["in_shift"], layers, out[0], out[1],
-                       tuple(str(s) for s in f["features"]))
+            return cls.from_arrays(f)
 
     def decision(self, x: np.ndarray) -> np.ndarray:
         """NxF features -> N values, > 0 for "object"."""
@@ -172,21 +181,59 @@ class PixelModel:
         return a[:, 0] * self.out_scale + self.out_shift
 
     def object_map(self, work: np.ndarray, border_fraction: float) -> np.ndarray:
-        """The decision for every pixel of ``work`` (HxW float32, > 0 = object), evaluated on
-        every :data:`STRIDE`-th pixel and resampled."""
-        h, w = work.shape[:2]
-        grid = pixel_features(work, border_fraction, STRIDE)
-        gh, gw = grid.shape[:2]
-        values = self.decision(grid.reshape(gh * gw, -1)).reshape(gh, gw).astype(np.float32)
-        return cv2.resize(values, (w, h), interpolation=cv2.INTER_LINEAR)
+        """The decision for every pixel of ``work`` (HxW float32, > 0 = object)."""
+        return _object_map(self.decision, work, border_fraction)
+
+
+def _object_map(decision, work: np.ndarray, border_fraction: float) -> np.ndarray:
+    """``decision`` (NxF features -> N values) for every pixel of ``work``, evaluated on every
+    :data:`STRIDE`-th pixel and resampled (HxW float32)."""
+    h, w = work.shape[:2]
+    grid = pixel_features(work, border_fraction, STRIDE)
+    gh, gw = grid.shape[:2]
+    values = decision(grid.reshape(gh * gw, -1)).reshape(gh, gw).astype(np.float32)
+    return cv2.resize(values, (w, h), interpolation=cv2.INTER_LINEAR)
+
+
+class PixelEnsemble:
+    """Several :class:`PixelModel` networks, trained on different draws of the training pixels;
+    the cue is their mean decision. One network's results on the pools moved by 1-2 points with
+    the draw (README, "The learned cue"); the mean moves less. Its file holds each member's
+    arrays after the prefix ``m<k>_``; a file of one network (no prefix) loads as one member."""
+
+    def __init__(self, members: Sequence[PixelModel]) -> None:
+        if not members:
+            raise ValueError("an ensemble needs at least one network")
+        self.members = list(members)
+
+    def decision(self, x: np.ndarray) -> np.ndarray:
+        return np.mean([m.decision(x) for m in self.members], axis=0)
+
+    def save(self, path) -> None:
+        arrays = {}
+        for k, member in enumerate(self.members):
+            arrays.update(member.arrays(f"m{k}_"))
+        np.savez_compressed(path, **arrays)
+
+    @classmethod
+    def load(cls, path) -> "PixelEnsemble":
+        with np.load(path, allow_pickle=False) as f:
+            n = sum(1 for k in f.files if k.startswith("m") and k.endswith("_in_scale"))
+            if n == 0:
+                return cls([PixelModel.from_arrays(f)])
+            return cls([PixelModel.from_arrays(f, f"m{k}_") for k in range(n)])
+
+    def object_map(self, work: np.ndarray, border_fraction: float) -> np.ndarray:
+        """The mean decision for every pixel of ``work`` (the features computed once)."""
+        return _object_map(self.decision, work, border_fraction)
 
 
 @functools.lru_cache(maxsize=1)
-def default_model() -> Optional[PixelModel]:
+def default_model() -> Optional[PixelEnsemble]:
     """The shipped model (:data:`MODEL_PATH`), loaded once; None, with a warning, when it is
     missing or unreadable (the detector then goes on without the learned cue)."""
     try:
-        return PixelModel.load(MODEL_PATH)
+        return PixelEnsemble.load(MODEL_PATH)
     except (OSError, ValueError, KeyError) as err:
         warnings.warn(f"fastorient: the learned cue is off, its model {MODEL_PATH} could not be "
                       f"read ({err}); `make pixel-model` writes it", RuntimeWarning, stacklevel=2)
@@ -194,7 +241,7 @@ def default_model() -> Optional[PixelModel]:
 
 
 def object_values(work: np.ndarray, border_fraction: float,
-                  model: Optional[PixelModel] = None) -> Optional[np.ndarray]:
+                  model=None) -> Optional[np.ndarray]:
     """The model's (default: :func:`default_model`) decision for every pixel of ``work``
     (HxW float32, > 0 = object); None when there is no model."""
     model = model or default_model()

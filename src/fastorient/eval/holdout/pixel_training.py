@@ -4,7 +4,8 @@ Only the project's own scenes:
 
 - the ``tuning`` pool (its procedural tables, its objects), at a seed other than the one the
   tuning results are reported on, so that those results stay a check the model did not see;
-  frames that show no table (``covers_view``) are left out;
+  frames that show no table (``covers_view``, and any frame whose objects cover
+  :data:`MAX_OBJECT_SHARE` of the view) are left out;
 - the generator of the unit tests and the benchmark (:mod:`fastorient.vision.synthetic`) at
   seeds from :data:`SYNTHETIC_SEED` on, which no test and no benchmark uses, gray objects on its
   desk (:data:`GRAY_PER_BACKGROUND`), and empty tables of each of its backgrounds (so that a
@@ -13,7 +14,8 @@ Only the project's own scenes:
 Each frame gives :data:`PIXELS_PER_FRAME` object pixels (the target and every other object: the
 cue tells objects from the table, the target is chosen after) and as many table pixels, drawn
 at random, a third of each along the objects' outlines. The network is OpenCV's
-``cv2.ml.ANN_MLP`` (RPROP, symmetric sigmoid). Training is deterministic: the network draws
+``cv2.ml.ANN_MLP`` (RPROP, symmetric sigmoid), one for each draw of pixels
+(:data:`DRAW_SEEDS`); the model is their mean. Training is deterministic: the network draws
 its first weights from an RNG of its own with a fixed seed (``cv2.setRNGSeed`` does not reach
 it), so the same samples give the same model.
 
@@ -38,8 +40,16 @@ OUTLINE_BAND = 3
 _OUTLINE_KERNEL = np.ones((2 * OUTLINE_BAND + 1, 2 * OUTLINE_BAND + 1), np.uint8)
 HIDDEN = (32, 16)
 ITERATIONS = 300
+#: The shipped model is the mean of networks (:class:`~fastorient.vision.pixels.PixelEnsemble`)
+#: each trained on the pixels drawn with one of these seeds: one network's results on the pools
+#: moved by 1-2 points from one draw to the next.
+DRAW_SEEDS = (0, 1, 2, 3)
 #: Classes left out of training: no table in view.
 LEFT_OUT = ("covers_view",)
+#: Frames of any class whose objects cover at least this share of the view are left out too:
+#: they show next to no table, and their object pixels look like the border band the features
+#: are measured against.
+MAX_OBJECT_SHARE = 0.98
 #: Generated scenes (:func:`fastorient.vision.synthetic.random_scene`) from this seed on, and
 #: empty tables per background.
 SYNTHETIC_SEED = 200_000
@@ -93,9 +103,10 @@ def training_set(cases: Iterable, border_fraction: float, seed: int = 0):
     for case in cases:
         if case.meta.get("pool") != "tuning":
             raise ValueError(f"case {case.meta.get('id')} is not from the tuning pool")
-        if case.cls in LEFT_OUT:
+        objects = case.target | case.other
+        if case.cls in LEFT_OUT or objects.mean() >= MAX_OBJECT_SHARE:
             continue
-        x, y = frame_samples(case.rgb, case.target | case.other, border_fraction, rng)
+        x, y = frame_samples(case.rgb, objects, border_fraction, rng)
         xs.append(x)
         ys.append(y)
     if not xs:
