@@ -12,8 +12,9 @@ through features measured against the border band (the table, as in the colour c
 
 A multilayer perceptron of OpenCV's ml module, trained only on the project's own tuning pool of
 rendered scenes (:mod:`fastorient.eval.holdout.pixel_training`, ``make pixel-model``), maps
-them to "object" (> 0) or "table" (< 0). Its weights ship in :data:`MODEL_PATH`; inference is
-numpy. The model is evaluated on every :data:`STRIDE`-th pixel of each row and column and its
+them to "object" (> 0) or "table" (< 0); four of them, each trained on its own draw of the
+training pixels, and their mean decides (:class:`PixelEnsemble`). The weights ship in
+:data:`MODEL_PATH`; inference is numpy. The model is evaluated on every :data:`STRIDE`-th pixel of each row and column and its
 output resampled to the working image.
 """
 from __future__ import annotations
@@ -197,8 +198,9 @@ def _object_map(decision, work: np.ndarray, border_fraction: float) -> np.ndarra
 
 class PixelEnsemble:
     """Several :class:`PixelModel` networks, trained on different draws of the training pixels;
-    the cue is their mean decision. One network's results on the pools moved by 1-2 points with
-    the draw (README, "The learned cue"); the mean moves less. Its file holds each member's
+    the cue is their mean decision. One network's figures on the held-out pool moved by up to
+    2.6 points from one draw to another (README, "Boards larger than the view, and a model of
+    four networks"); their mean did better than each of its four. Its file holds each member's
     arrays after the prefix ``m<k>_``; a file of one network (no prefix) loads as one member."""
 
     def __init__(self, members: Sequence[PixelModel]) -> None:
@@ -207,6 +209,7 @@ class PixelEnsemble:
         self.members = list(members)
 
     def decision(self, x: np.ndarray) -> np.ndarray:
+        """NxF features -> N values, the members' mean decision (> 0 for "object")."""
         return np.mean([m.decision(x) for m in self.members], axis=0)
 
     def save(self, path) -> None:

@@ -40,9 +40,8 @@ OUTLINE_BAND = 3
 _OUTLINE_KERNEL = np.ones((2 * OUTLINE_BAND + 1, 2 * OUTLINE_BAND + 1), np.uint8)
 HIDDEN = (32, 16)
 ITERATIONS = 300
-#: The shipped model is the mean of networks (:class:`~fastorient.vision.pixels.PixelEnsemble`)
-#: each trained on the pixels drawn with one of these seeds: one network's results on the pools
-#: moved by 1-2 points from one draw to the next.
+#: The shipped model is the mean of networks (:class:`~fastorient.vision.pixels.PixelEnsemble`,
+#: which says why), each trained on the pixels drawn with one of these seeds.
 DRAW_SEEDS = (0, 1, 2, 3)
 #: Classes left out of training: no table in view.
 LEFT_OUT = ("covers_view",)
