@@ -248,3 +248,25 @@ def test_two_rings_beyond_the_blades_end_are_one_object(monkeypatch, rings):
     assert (out is union) == rings
     monkeypatch.setattr(parts, "_wholes_end_to_end", lambda a, b: False)
     assert parts.split_touching(work, union, 30, (213, 160), 3) is not union
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_three_touching_objects_of_three_colours_give_the_one_at_the_centre(monkeypatch, seed):
+    """An orange box, a magenta bar at the centre and a blue box in a row (the held-out
+    ``touching`` scenes have such rows): the two colours of the first split are the box and
+    the other two, and the bar is found only when that part is split again."""
+    rng = np.random.default_rng(seed)
+    angle = rng.uniform(1.2, 1.9)
+    across = np.array([math.sin(angle), math.cos(angle)])
+    centre = np.array([320.0, 240.0])
+    bar = ObjectSpec("bar", tuple(centre), angle, [(_rect(-130, 130, -18, 18), (150, 30, 110))])
+    boxes = [ObjectSpec("box", tuple(centre + side * across * (18 + 60 * math.cos(0.5) + 90 * math.sin(0.5) - 3)),
+                        angle + 0.5 * side, [(_rect(-90, 90, -60, 60), colour)])
+             for side, colour in ((-1, (230, 140, 30)), (1, (40, 90, 200)))]
+    rgb, masks = render([bar] + boxes, make_background("white", rng), rng)
+    truth, _ = mask_orientation(masks[0])
+    det = IMPROVED.detect(rgb)
+    assert det.found and _error_deg(det, truth) <= 10 and _iou(det.mask, masks[0]) > 0.6
+    monkeypatch.setattr(parts, "MAX_SPLITS", 1)
+    det = IMPROVED.detect(rgb)
+    assert not (det.found and _iou(det.mask, masks[0]) > 0.6)

@@ -15,7 +15,7 @@ neither parts from a thicker object is opened off it (:mod:`fastorient.vision.th
 from __future__ import annotations
 
 import math
-from typing import List, Optional, Tuple
+from typing import List, Optional, Tuple, Union
 
 import cv2
 import numpy as np
@@ -34,6 +34,8 @@ MIN_PART_SHARE = 0.15
 LINE_UP_MINOR = 0.75
 #: A part whose bounding box lies this much inside the other's is enclosed (a label).
 ENCLOSED_SHARE = 0.9
+#: The levels of splitting by colour (:func:`split_touching`): 2, three objects in a row.
+MAX_SPLITS = 2
 #: At most this many pixels are sampled for the two colours.
 _SAMPLES = 150
 
@@ -92,8 +94,13 @@ def _enclosed(inner: steps.Region, outer: steps.Region) -> bool:
 
 
 def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
-                   image_size: Tuple[int, int], open_kernel: int) -> steps.Region:
-    """``target``, or the part of it nearest the image centre when it is two touching objects.
+                   image_size: Tuple[int, int], open_kernel: int,
+                   depth: Optional[int] = None) -> steps.Region:
+    """``target``, or the part of it nearest the image centre when it is touching objects.
+
+    Each of the two parts of a region of two colours is split in turn, down to ``depth``
+    levels: three touching objects, each of its own colour, are two colours first (one of them,
+    and the other two), and the nearest centroid of the first two parts may be the other two's.
 
     Args:
         work: HxWx3 uint8, the working-scale image the region was found in.
@@ -101,6 +108,7 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
         min_area: the smallest part that counts as an object, pixels.
         image_size: ``(width, height)`` of ``work``.
         open_kernel: the opening that cuts the two colours' mixed boundary pixels apart.
+        depth: how many more times a part of two colours is split (None: :data:`MAX_SPLITS`).
 
     Returns:
         A region (with contour, in ``work``'s coordinates).
@@ -111,7 +119,14 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
     hull = cv2.contourArea(cv2.convexHull(target.contour))
     if hull <= 0 or target.area >= MIN_SOLIDITY_TO_SPLIT * hull:
         return target
-    split = _split_by_colour(work, target, min_area, image_size, open_kernel)
+    depth = MAX_SPLITS if depth is None else depth
+    parts = _split_by_colour(work, target, min_area, image_size, open_kernel)
+    if isinstance(parts, list):
+        if depth > 1:
+            parts = [split_touching(work, part, min_area, image_size, open_kernel, depth - 1)
+                     for part in parts]
+        return min(parts, key=lambda r: steps.centroid_distance(r, image_size))
+    split = parts
     if split is None:  # one colour: by its outline
         split = cut_touching(target, min_area, image_size, _line_up)
     if split is target:  # a thin tool against a box
@@ -119,10 +134,11 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
     return split
 
 
-def _split_by_colour(work, target, min_area, image_size, open_kernel) -> Optional[steps.Region]:
-    """The part nearest the centre when ``target`` is two touching objects of two colours;
-    ``target`` when its two colours are one object's (they line up, or one encloses the other);
-    None when it is of one colour."""
+def _split_by_colour(work, target, min_area, image_size, open_kernel
+                     ) -> Union[None, steps.Region, List[steps.Region]]:
+    """The two parts (in ``work``'s coordinates) when ``target`` is two touching objects of two
+    colours; ``target`` when its two colours are one object's (they line up, or one encloses the
+    other); None when it is of one colour."""
     x, y, w, h = target.bbox
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [target.contour - np.array([x, y], dtype=target.contour.dtype)], -1,
@@ -173,6 +189,4 @@ def _split_by_colour(work, target, min_area, image_size, open_kernel) -> Optiona
     if (_line_up(a, b) or _enclosed(a, b) or _enclosed(b, a)
             or _wholes_end_to_end(*(whole_region(m) for m in masks))):
         return target
-    cx, cy = (image_size[0] - 1) / 2.0 - x, (image_size[1] - 1) / 2.0 - y
-    best = min(found, key=lambda r: (r.centroid[0] - cx) ** 2 + (r.centroid[1] - cy) ** 2)
-    return steps.shifted(best, x, y)
+    return [steps.shifted(part, x, y) for part in found]

@@ -373,6 +373,13 @@ def select_target(candidates: Sequence[Region], image_size: Tuple[int, int]) -> 
     return candidates[int(np.argmin(d))]
 
 
+def centroid_distance(region: Region, image_size: Tuple[int, int]) -> float:
+    """The squared distance of ``region``'s centroid from the centre of an image of
+    ``image_size`` ``(width, height)``: which of the parts of touching objects is the target."""
+    cx, cy = (image_size[0] - 1) / 2.0, (image_size[1] - 1) / 2.0
+    return (region.centroid[0] - cx) ** 2 + (region.centroid[1] - cy) ** 2
+
+
 def centre_rank(region: Region, image_size: Tuple[int, int]) -> Tuple[int, float]:
     """Improved mode's sort key for "nearest the image centre": a region that covers the centre
     comes first (0, else 1), then the squared distance of its centroid from the centre.
@@ -382,9 +389,8 @@ def centre_rank(region: Region, image_size: Tuple[int, int]) -> Tuple[int, float
     centroid alone (:func:`select_target`), and so do the parts of touching objects
     (:mod:`fastorient.vision.parts`: the one whose centroid is nearest).
     """
-    cx, cy = (image_size[0] - 1) / 2.0, (image_size[1] - 1) / 2.0
     first = 0 if covers_centre(region, image_size) else 1
-    return (first, (region.centroid[0] - cx) ** 2 + (region.centroid[1] - cy) ** 2)
+    return (first, centroid_distance(region, image_size))
 
 
 def covers_centre(region: Region, image_size: Tuple[int, int]) -> bool:
