@@ -78,6 +78,21 @@ def test_no_feature_is_the_same_at_every_pixel_of_a_scene(seed):
     assert (spread > 1e-3).all(), [n for n, v in zip(pixels.FEATURES, spread) if v <= 1e-3]
 
 
+def test_the_outline_features_see_a_white_object_by_its_outline_alone():
+    """A white box on a white table, its inside the table's own level, its outline a dark line:
+    inside it the pixels are "enclosed" and away from the line, outside they are not enclosed,
+    and the distance to the nearest edge is 0 at the line and grows off it."""
+    rng = np.random.default_rng(3)
+    work = np.clip(rng.normal(225, 1.5, (160, 213, 3)), 0, 255).astype(np.uint8)
+    cv2.rectangle(work, (70, 50), (150, 110), (150, 150, 150), 1)
+    f = pixels.pixel_features(work, Params().border_fraction)
+    enclosed = f[..., pixels.FEATURES.index("enclosed")]
+    distance = f[..., pixels.FEATURES.index("edge_distance")]
+    assert enclosed[80, 110] > 0.95 and enclosed[20, 20] < 0.05 and enclosed[140, 190] < 0.05
+    assert distance[47:54, 110].min() == 0.0 and distance[80, 110] > distance[60, 110] > 0.0
+    assert np.array_equal(work[80, 110], np.clip(work[80, 110], 220, 230))  # the table's level
+
+
 def test_the_exported_weights_give_opencvs_outputs(tmp_path):
     rng = np.random.default_rng(0)
     x = rng.normal(0, 1, (400, len(pixels.FEATURES))).astype(np.float32)

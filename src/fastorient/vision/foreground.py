@@ -5,7 +5,7 @@ Split out of :mod:`fastorient.vision.steps`, which re-exports :func:`foreground_
 from __future__ import annotations
 
 import math
-from typing import List, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 import cv2
 import numpy as np
@@ -315,7 +315,7 @@ def _percentile(values: np.ndarray, q: float) -> float:
 
 
 def edge_mask(rgb: np.ndarray, border_fraction: float, close_kernel: int,
-              open_kernel: int) -> np.ndarray:
+              open_kernel: int, edges: Optional[Edges] = None) -> np.ndarray:
     """Regions enclosed by outlines sharper than the table's texture (uint8 0/255).
 
     The edges of :func:`edge_gradient` above its threshold, a closing of ``close_kernel`` to
@@ -326,11 +326,12 @@ def edge_mask(rgb: np.ndarray, border_fraction: float, close_kernel: int,
         rgb: HxWx3 uint8 (the working-scale image).
         border_fraction: width of the border band, as a fraction of the shorter side.
         close_kernel, open_kernel: elliptical kernel diameters, pixels (0 skips).
+        edges: :func:`edge_gradient` of ``rgb`` when the caller has it (computed here otherwise).
 
     Returns:
         The mask; all zero when the table's texture is as sharp as any outline.
     """
-    grad, threshold = edge_gradient(rgb, border_fraction)
+    grad, threshold = edges or edge_gradient(rgb, border_fraction)
     _, edges = cv2.threshold(grad, threshold, 255, cv2.THRESH_BINARY)
     if close_kernel:
         edges = cv2.morphologyEx(edges, cv2.MORPH_CLOSE, ellipse(close_kernel))

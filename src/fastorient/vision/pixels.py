@@ -28,13 +28,14 @@ import cv2
 import numpy as np
 
 from fastorient.vision.background import band_index
+from fastorient.vision.foreground import edge_gradient, edge_mask
 from fastorient.vision.kernels import SQUARE
 
 #: The features, in the model's input order.
 FEATURES = (
     "L_z", "a_z", "b_z", "lab_distance", "gradient", "texture_5", "texture_11", "spread_7",
     "band_texture", "band_texture_around", "lab_distance_7", "lab_distance_17",
-    "centre_distance", "lightness",
+    "centre_distance", "lightness", "enclosed", "edge_distance", "lab_distance_33",
 )
 #: The shipped model (written by ``make pixel-model``).
 MODEL_PATH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "pixel_model.npz")
@@ -46,6 +47,8 @@ BAND_SAMPLES = 1500
 _LAB_FLOOR = np.array([3.0, 2.0, 2.0], np.float32)
 _TEXTURE_FLOOR = 4.0
 _SPREAD_FLOOR = 2.0
+#: The closing (pixels) that joins an outline's gaps for the "enclosed" feature.
+ENCLOSURE_CLOSE = 5
 #: Features are clipped to +-this (a saturated pixel, a division by a floor).
 _CLIP = 30.0
 
@@ -100,6 +103,13 @@ def pixel_features(work: np.ndarray, border_fraction: float, stride: int = 1) ->
     pair = cv2.merge([lab8[..., 0], texture_q])
     band_texture = _back_projection(pair, (0, 1), band_mask, (16, 16))
     centre = _centre_distance(h, w)
+    # the outlines around it: whether it lies inside a closed outline sharper than the band's
+    # texture (the edge cue's), and how far the nearest such edge is
+    edges = edge_gradient(work, border_fraction)
+    enclosed = edge_mask(work, border_fraction, ENCLOSURE_CLOSE, 0, edges)
+    enclosed = cv2.blur(enclosed.astype(np.float32) / 255.0, (9, 9))
+    off_edge = cv2.compare(edges[0], edges[1], cv2.CMP_LE)
+    edge_distance = np.log1p(cv2.distanceTransform(off_edge, cv2.DIST_L2, 3) / 4.0)
     planes = (
         z[..., 0], z[..., 1], z[..., 2], distance,
         np.log1p(grad / (level(grad, 75) + _TEXTURE_FLOOR)),
@@ -108,7 +118,7 @@ def pixel_features(work: np.ndarray, border_fraction: float, stride: int = 1) ->
         np.log1p(spread7 / (level(spread7, 50) + _SPREAD_FLOOR)),
         band_texture, cv2.blur(band_texture, (9, 9)),
         cv2.blur(distance, (7, 7)), cv2.blur(distance, (17, 17)),
-        centre, lightness / 255.0,
+        centre, lightness / 255.0, enclosed, edge_distance, cv2.blur(distance, (33, 33)),
     )
     out = np.stack([plane[::stride, ::stride] for plane in planes], axis=2)
     return np.clip(out, -_CLIP, _CLIP, out=out)
