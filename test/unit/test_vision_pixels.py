@@ -12,7 +12,7 @@ from fastorient import FastOrient, Params
 from fastorient.eval.holdout import pixel_training
 from fastorient.vision import pixels, target
 from fastorient.vision.axial import axial_difference
-from fastorient.vision.synthetic import random_scene
+from fastorient.vision.synthetic import ObjectSpec, make_background, random_scene, render
 
 from test_vision_flood import white_bar
 
@@ -171,6 +171,20 @@ def test_a_target_over_the_centre_with_an_edge_all_round_is_not_second_guessed(m
                          grayscale=False)
     det, asked = _asked(monkeypatch, IMPROVED, scene.rgb)
     assert det.found and asked == 0
+
+
+@pytest.mark.parametrize("half_length", [150, 420])
+def test_a_target_at_the_centre_cut_by_the_border_is_put_to_the_learned_cue(monkeypatch,
+                                                                           half_length):
+    """A blue bar at the centre with an edge all round is final; the same bar running out of
+    the view may be a part of something larger, and the learned cue is asked too."""
+    rng = np.random.default_rng(5)
+    spec = ObjectSpec("bar", (320, 240), 0.4,
+                      [(np.array([[-half_length, -22], [half_length, -22], [half_length, 22],
+                                  [-half_length, 22]], float), (40, 60, 190))])
+    rgb, _ = render([spec], make_background("beige", rng), rng)
+    det, asked = _asked(monkeypatch, IMPROVED, rgb)
+    assert det.found and asked == (1 if half_length > 320 else 0)
 
 
 def test_paper_mode_and_the_switch_leave_the_learned_cue_out(monkeypatch):

@@ -50,8 +50,9 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
     (:func:`~fastorient.vision.outline.complete_by_outline`: a banded or two-tone object whose
     other parts are in the table's colours), unless what the outline adds is its cast shadow,
     split when it is touching objects, and flooded when its outline is not on an edge
-    (:mod:`fastorient.vision.flood`). When there is no target, or it is off the centre or not
-    outlined by an edge, the learned cue is asked (:func:`second_opinion`).
+    (:mod:`fastorient.vision.flood`). When there is no target, or it is off the centre, cut by
+    the image border or not outlined by an edge, the learned cue is asked
+    (:func:`second_opinion`).
     """
     p = params
     n_pixels = mask.shape[0] * mask.shape[1]
@@ -91,7 +92,8 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
     whole = complete_by_outline(work, target, p.border_fraction, close, max_area, models, edges)
     target = split_touching(work, whole, min_area, size, close)
     if outline_on_edge(work, target, p.border_fraction, edges):
-        if at_centre(target, size):
+        # cut by the image border, it may be a part of an object larger than what is in view
+        if at_centre(target, size) and not cut_by_border(target, size):
             return target, candidates
     else:
         # the parts cut off the target are not flooded (the whole is drawn under the target's seed)
@@ -136,7 +138,8 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     (:data:`SURE_OVERRULED`), or one that is mostly table or a part to the learned cue, or a
     part with some table beside it (see :data:`MIN_OBJECT_SHARE` and what follows it). Asked
     when the colour cues found no target, or one that neither covers nor is near the image
-    centre, or whose outline is not on an edge (:func:`~fastorient.vision.flood.outline_on_edge`);
+    centre, or is cut by the image border (:func:`cut_by_border`), or whose outline is not on
+    an edge (:func:`~fastorient.vision.flood.outline_on_edge`);
     ``p.learned_cue`` False: ``target``."""
     if not p.learned_cue:
         return target
