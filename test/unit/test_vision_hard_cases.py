@@ -243,7 +243,7 @@ def test_two_rings_beyond_the_blades_end_are_one_object(monkeypatch, rings):
     """Neither ring alone lies on the blades' axis, but the two together lie past their end:
     one object, not split by colour. Two boxes beside the blades' middle are still split off."""
     work, union = _two_colour_case(rings)
-    assert parts._split_by_colour(work, union, 30, (213, 160), 3) is not None
+    assert parts._split_by_colour(work, union, 30, 3) is not None
     out = parts.split_touching(work, union, 30, (213, 160), 3)
     assert (out is union) == rings
     monkeypatch.setattr(parts, "_wholes_end_to_end", lambda a, b: False)

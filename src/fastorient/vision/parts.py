@@ -120,7 +120,7 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
     if hull <= 0 or target.area >= MIN_SOLIDITY_TO_SPLIT * hull:
         return target
     depth = MAX_SPLITS if depth is None else depth
-    parts = _split_by_colour(work, target, min_area, image_size, open_kernel)
+    parts = _split_by_colour(work, target, min_area, open_kernel)
     if isinstance(parts, list):
         if depth > 1:
             parts = [split_touching(work, part, min_area, image_size, open_kernel, depth - 1)
@@ -134,7 +134,7 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
     return split
 
 
-def _split_by_colour(work, target, min_area, image_size, open_kernel
+def _split_by_colour(work, target, min_area, open_kernel
                      ) -> Union[None, steps.Region, List[steps.Region]]:
     """The two parts (in ``work``'s coordinates) when ``target`` is two touching objects of two
     colours; ``target`` when its two colours are one object's (they line up, or one encloses the

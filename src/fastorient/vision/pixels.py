@@ -8,7 +8,10 @@ through features measured against the border band (the table, as in the colour c
 - its Lab colour's distance from the band's median, in the band's own spreads;
 - its texture (gradient and local spread) over the band's, and how often the band shows that
   texture at that brightness (a back-projection of the band's histogram of the two);
-- the same features averaged around it, its distance from the image centre and its lightness.
+- the same features averaged around it, its distance from the image centre and its lightness;
+- whether it lies inside an outline of the edge cue
+  (:func:`~fastorient.vision.foreground.edge_mask`, closed by :data:`ENCLOSURE_CLOSE`), and how
+  far the nearest edge of that cue is: a white object on a white table is its outline.
 
 A multilayer perceptron of OpenCV's ml module, trained only on the project's own tuning pool of
 rendered scenes (:mod:`fastorient.eval.holdout.pixel_training`, ``make pixel-model``), maps
