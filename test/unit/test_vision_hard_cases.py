@@ -270,3 +270,24 @@ def test_three_touching_objects_of_three_colours_give_the_one_at_the_centre(monk
     monkeypatch.setattr(parts, "MAX_SPLITS", 1)
     det = IMPROVED.detect(rgb)
     assert not (det.found and _iou(det.mask, masks[0]) > 0.6)
+
+
+def _bar_region(centre, angle, length, width):
+    mask = np.zeros((160, 213), np.uint8)
+    box = cv2.boxPoints(((float(centre[0]), float(centre[1])), (length, width),
+                         -math.degrees(angle)))
+    cv2.fillConvexPoly(mask, np.round(box).astype(np.int32), 255)
+    return max(steps.contour_regions(mask, 5), key=lambda r: r.area)
+
+
+def test_a_handle_and_a_thin_shaft_a_few_degrees_apart_lie_along_one_axis():
+    """The teleop scene's red tool: a partly found shaft, 3 px wide, from the handle's end but
+    6 degrees off its axis, misses the handle's centroid by more than its own width
+    (``_line_up``), yet the two lie along one axis; two bars side by side do not."""
+    turn = math.radians(6)
+    handle = _bar_region((60, 80), 0.0, 80, 24)
+    shaft = _bar_region((100 + 30 * math.cos(turn), 80 - 30 * math.sin(turn)), turn, 60, 3)
+    assert not parts._line_up(handle, shaft)
+    assert parts._one_axis(handle, shaft)
+    beside = _bar_region((60, 110), 0.0, 80, 24)
+    assert not parts._one_axis(handle, beside)

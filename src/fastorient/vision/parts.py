@@ -21,6 +21,7 @@ import cv2
 import numpy as np
 
 from fastorient.vision import steps
+from fastorient.vision.axial import axial_difference
 from fastorient.vision.cut import cut_touching
 from fastorient.vision.kernels import ellipse
 from fastorient.vision.thin import MIN_SOLIDITY_TO_SPLIT, end_to_end, thin_part, whole_region
@@ -32,6 +33,10 @@ MIN_PART_SHARE = 0.15
 #: Parts line up when the other part's centroid lies within this many of the more elongated
 #: part's minor axis lengths of its long axis.
 LINE_UP_MINOR = 0.75
+#: Two parts elongated at least this much, whose axes and the line between their centroids
+#: agree within AXIS_ANGLE (radians), lie along one axis: one object (:func:`_along_one_axis`).
+AXIS_ELONGATION = 2.0
+AXIS_ANGLE = math.radians(10.0)
 #: A part whose bounding box lies this much inside the other's is enclosed (a label).
 ENCLOSED_SHARE = 0.9
 #: The levels of splitting by colour (:func:`split_touching`): 2, three objects in a row.
@@ -76,6 +81,25 @@ def _line_up(a: steps.Region, b: steps.Region) -> bool:
     c, s = math.cos(p.orientation), -math.sin(p.orientation)   # image y points down
     dx, dy = q.centroid[0] - p.centroid[0], q.centroid[1] - p.centroid[1]
     return abs(-s * dx + c * dy) <= LINE_UP_MINOR * max(p.minor_axis, 1.0)
+
+
+def _along_one_axis(a: steps.Region, b: steps.Region) -> bool:
+    """Whether both parts are elongated (:data:`AXIS_ELONGATION`) along one direction, and the
+    line between their centroids runs along it too (:data:`AXIS_ANGLE`): a screwdriver's
+    handle and its shaft, whose centroid the test of :func:`_line_up` misses when the shaft,
+    found in part, is so thin that a degree off its axis is more than its width at the handle."""
+    if min(a.elongation, b.elongation) < AXIS_ELONGATION:
+        return False
+    dx, dy = b.centroid[0] - a.centroid[0], -(b.centroid[1] - a.centroid[1])  # image y down
+    joint = math.atan2(dy, dx)
+    return all(abs(axial_difference(angle, joint)) <= AXIS_ANGLE
+               for angle in (a.orientation, b.orientation))
+
+
+def _one_axis(a: steps.Region, b: steps.Region) -> bool:
+    """Whether two parts lie as one object's along one axis (:func:`_line_up` or
+    :func:`_along_one_axis`)."""
+    return _line_up(a, b) or _along_one_axis(a, b)
 
 
 def _wholes_end_to_end(a: steps.Region, b: steps.Region) -> bool:
@@ -128,9 +152,9 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
         return min(parts, key=lambda r: steps.centroid_distance(r, image_size))
     split = parts
     if split is None:  # one colour: by its outline
-        split = cut_touching(target, min_area, image_size, _line_up)
+        split = cut_touching(target, min_area, image_size, _one_axis)
     if split is target:  # a thin tool against a box
-        return thin_part(target, min_area, image_size, _line_up)
+        return thin_part(target, min_area, image_size, _one_axis)
     return split
 
 
@@ -186,7 +210,7 @@ def _split_by_colour(work, target, min_area, open_kernel
         found.append(part)
         masks.append(part_mask)
     a, b = found
-    if (_line_up(a, b) or _enclosed(a, b) or _enclosed(b, a)
+    if (_one_axis(a, b) or _enclosed(a, b) or _enclosed(b, a)
             or _wholes_end_to_end(*(whole_region(m) for m in masks))):
         return target
     return [steps.shifted(part, x, y) for part in found]
