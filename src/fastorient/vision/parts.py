@@ -86,8 +86,8 @@ def _line_up(a: steps.Region, b: steps.Region) -> bool:
 def _along_one_axis(a: steps.Region, b: steps.Region) -> bool:
     """Whether both parts are elongated (:data:`AXIS_ELONGATION`) along one direction, and the
     line between their centroids runs along it too (:data:`AXIS_ANGLE`): a screwdriver's
-    handle and its shaft, whose centroid the test of :func:`_line_up` misses when the shaft,
-    found in part, is so thin that a degree off its axis is more than its width at the handle."""
+    handle and its shaft, which :func:`_line_up` parts when the shaft, found in part and a few
+    degrees off the handle's axis, passes the handle's centroid farther off than its own width."""
     if min(a.elongation, b.elongation) < AXIS_ELONGATION:
         return False
     dx, dy = b.centroid[0] - a.centroid[0], -(b.centroid[1] - a.centroid[1])  # image y down
