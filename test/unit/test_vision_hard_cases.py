@@ -260,8 +260,9 @@ def test_three_touching_objects_of_three_colours_give_the_one_at_the_centre(monk
     across = np.array([math.sin(angle), math.cos(angle)])
     centre = np.array([320.0, 240.0])
     bar = ObjectSpec("bar", tuple(centre), angle, [(_rect(-130, 130, -18, 18), (150, 30, 110))])
-    boxes = [ObjectSpec("box", tuple(centre + side * across * (18 + 60 * math.cos(0.5) + 90 * math.sin(0.5) - 3)),
-                        angle + 0.5 * side, [(_rect(-90, 90, -60, 60), colour)])
+    reach = 18 + 60 * math.cos(0.5) + 90 * math.sin(0.5) - 3   # the boxes touch the bar
+    boxes = [ObjectSpec("box", tuple(centre + side * across * reach), angle + 0.5 * side,
+                        [(_rect(-90, 90, -60, 60), colour)])
              for side, colour in ((-1, (230, 140, 30)), (1, (40, 90, 200)))]
     rgb, masks = render([bar] + boxes, make_background("white", rng), rng)
     truth, _ = mask_orientation(masks[0])
