@@ -17,8 +17,8 @@ A multilayer perceptron of OpenCV's ml module, trained only on the project's own
 rendered scenes (:mod:`fastorient.eval.holdout.pixel_training`, ``make pixel-model``), maps
 them to "object" (> 0) or "table" (< 0); four of them, each trained on its own draw of the
 training pixels, and their mean decides (:class:`PixelEnsemble`). The weights ship in
-:data:`MODEL_PATH`; inference is numpy. The model is evaluated on every :data:`STRIDE`-th pixel of each row and column and its
-output resampled to the working image.
+:data:`MODEL_PATH`; inference is numpy. The model is evaluated on every :data:`STRIDE`-th
+pixel of each row and column and its output resampled to the working image.
 """
 from __future__ import annotations
 
