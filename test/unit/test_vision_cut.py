@@ -1,13 +1,14 @@
 """Touching objects of one colour, cut by their outline (fastorient.vision.cut; synthetic frames)."""
 import math
 
+import cv2
 import numpy as np
 import pytest
 
 from fastorient import FastOrient
 from fastorient.vision import cut, steps
 from fastorient.vision.axial import axial_difference
-from fastorient.vision.parts import _line_up
+from fastorient.vision.parts import _line_up, _one_axis
 from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
 
 IMPROVED = FastOrient()
@@ -100,3 +101,22 @@ def test_a_convex_region_is_returned_as_it_is():
     mask[30:90, 40:120] = 255
     region = steps.contour_regions(mask, 10)[0]
     assert cut.cut_touching(region, 10, (160, 120), _line_up) is region
+
+
+#: A black scissors' outline at the working scale (213x160), from a render of the tuning pool
+#: (approximated by a polygon): the blades, and two rings past their end, the lower one touching
+#: them at a point.
+_SCISSORS = [[149, 40], [143, 35], [136, 34], [131, 36], [126, 42], [125, 52], [127, 57], [132, 61],
+             [136, 61], [140, 64], [139, 69], [136, 73], [132, 73], [126, 67], [125, 64], [120, 66],
+             [106, 76], [65, 100], [64, 103], [69, 113], [72, 114], [127, 80], [136, 73], [146, 83],
+             [156, 84], [160, 82], [165, 76], [166, 68], [159, 58], [156, 58], [151, 54], [152, 48]]
+
+
+def test_a_cut_that_parts_one_ring_off_scissors_is_not_made():
+    """The blades and the two rings line up, so the cut between them is not made; a cut between
+    one ring and both the blades and the other ring leaves three parts, and is not made either
+    (it was, when only the two largest parts were compared)."""
+    mask = np.zeros((160, 213), np.uint8)
+    cv2.fillPoly(mask, [np.array(_SCISSORS, np.int32)], 255)
+    region = max(steps.contour_regions(mask, 10), key=lambda r: r.area)
+    assert cut.cut_touching(region, 50, (213, 160), _one_axis) is region

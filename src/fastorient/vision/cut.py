@@ -6,7 +6,9 @@ seen from above is nearly convex, and where two of them touch, the outline of th
 pinches in on both sides of the contact (two deep convexity defects). The region is cut along
 the line between two such defects when
 
-- the line runs inside the region, and each part holds at least :data:`MIN_PART_SHARE` of it;
+- the line runs inside the region and leaves two parts, each holding at least
+  :data:`MIN_PART_SHARE` of it (a line that also parts off a third piece, one of a scissors'
+  two rings, is not between two objects);
 - one part is nearly convex (:data:`PART_SOLIDITY`), and so is the other, or the other is
   clearly more convex than the region (:data:`SOLIDITY_GAIN`). A concave part cut off must be
   large (:data:`CUT_OFF_SHARE`: not a mug's handle). When the part nearest the centre is the
@@ -49,11 +51,13 @@ MAX_DEFECTS = 5
 
 
 def _parts_of(inside: np.ndarray, p, q, min_area: float) -> Optional[List[steps.Region]]:
-    """The two largest parts of the filled region ``inside`` cut along the segment p-q."""
+    """The two parts of the filled region ``inside`` cut along the segment p-q, or None unless
+    the cut leaves exactly two of at least ``min_area`` (a cut that parts off a third, one of
+    scissors' two rings from the blades and the other ring, is not between two objects)."""
     cut = inside.copy()
     cv2.line(cut, tuple(int(v) for v in p), tuple(int(v) for v in q), 0, thickness=2)
-    parts = sorted(steps.contour_regions(cut, min_area), key=lambda r: r.area, reverse=True)
-    return parts[:2] if len(parts) >= 2 else None
+    parts = steps.contour_regions(cut, min_area)
+    return parts if len(parts) == 2 else None
 
 
 def _solidity(region: steps.Region) -> float:
