@@ -1,0 +1,124 @@
+"""Parts of one object that the colour mask found apart: scissors' rings beyond the blades.
+
+The colour mask parts an object where a dark contact line or a change of material runs across
+it: the two steel rings of scissors from the blades, a spoon's bowl from its handle. The region
+nearest the centre is then a part of the object, whose axis may still be right but whose
+outline is not the object's. A region found apart is joined to the target when
+
+- it comes within :data:`JOIN_WIDTHS` widths of the target, or of itself when it is the more
+  elongated (at least :data:`JOIN_GAP` pixels): a contact line or a pivot, not a stretch of
+  table;
+- and it lies past one of the target's ends on its axis, or the target past one of its own
+  (``line_up`` and :func:`~fastorient.vision.thin.end_to_end`): alone, or all such regions
+  taken as one (the two rings, neither of which lies on the blades' axis by itself).
+
+Two objects that lie end to end, a gap of a few pixels apart, are joined too; side by side
+they are not.
+"""
+from __future__ import annotations
+
+from typing import Callable, List, Sequence
+
+import cv2
+import numpy as np
+
+from fastorient.vision import steps
+from fastorient.vision.kernels import ellipse
+from fastorient.vision.thin import end_to_end, whole_region
+
+#: A region at most this many widths of the more elongated of the two (its minor axis) from the
+#: target, or JOIN_GAP pixels (working scale), may be a part of it: a contact line, or the
+#: pivot of scissors, not a stretch of table.
+JOIN_WIDTHS = 0.75
+JOIN_GAP = 3
+#: What is joined holds at most this many times the target's pixels (scissors' rings hold about
+#: as many as the blades; a box or a bottle at a pen's end holds more).
+JOIN_AREA = 1.5
+
+
+def _box_gap(a, b) -> int:
+    """The gap between two bounding boxes (0 when they overlap), pixels (Chebyshev)."""
+    ax, ay, aw, ah = a
+    bx, by, bw, bh = b
+    return max(bx - (ax + aw), ax - (bx + bw), by - (ay + ah), ay - (by + bh), 0)
+
+
+def _cut_by_border(box, image_size) -> bool:
+    x, y, w, h = box
+    return x <= 0 or y <= 0 or x + w >= image_size[0] or y + h >= image_size[1]
+
+
+def _in_line(a: steps.Region, b: steps.Region, line_up: Callable) -> bool:
+    """Whether the less elongated of two regions lies past an end of the other, on its axis."""
+    p, q = (a, b) if a.elongation >= b.elongation else (b, a)
+    return end_to_end(p, q, line_up)
+
+
+def join_in_line(target: steps.Region, others: Sequence[steps.Region], line_up: Callable,
+                 max_area: float, image_size) -> steps.Region:
+    """``target``, or it joined with the regions found apart from it that lie in line with it
+    (module docstring), as one region (the gaps closed), when that holds at most ``max_area``
+    pixels.
+
+    Args:
+        target: a region with contour (working scale).
+        others: the other regions of the mask it came from (with contours).
+        line_up: ``f(a, b) -> bool``, whether two parts lie along one axis.
+        max_area: the largest region, pixels.
+        image_size: ``(width, height)`` of the image they are in.
+    """
+    def limit(region):
+        p = region if region.elongation >= target.elongation else target
+        return max(JOIN_GAP, JOIN_WIDTHS * p.minor_axis)
+
+    near = [r for r in others if r is not target and _box_gap(r.bbox, target.bbox) <= limit(r)
+            and not _cut_by_border(r.bbox, image_size)]
+    if not near:
+        return target
+    # the box of all of them, clipped to the image: the closing below adds nothing outside it
+    reach = 2 * int(np.ceil(max(limit(r) for r in near))) + 2
+    x0 = max(0, min(r.bbox[0] for r in near + [target]) - reach)
+    y0 = max(0, min(r.bbox[1] for r in near + [target]) - reach)
+    x1 = min(image_size[0], max(r.bbox[0] + r.bbox[2] for r in near + [target]) + reach)
+    y1 = min(image_size[1], max(r.bbox[1] + r.bbox[3] for r in near + [target]) + reach)
+    offset = np.array([-x0, -y0])
+
+    def drawn(region):
+        out = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        cv2.drawContours(out, [region.contour], -1, 255, cv2.FILLED, offset=tuple(int(v) for v in offset))
+        return out
+
+    own = drawn(target)
+    gap = cv2.distanceTransform(cv2.bitwise_not(own), cv2.DIST_L2, 3)
+    masks: List[np.ndarray] = []
+    gaps: List[float] = []
+    for region in near:
+        mask = drawn(region)
+        d = cv2.minMaxLoc(gap, mask)[0]
+        if cv2.countNonZero(cv2.bitwise_and(mask, own)) == 0 and d <= limit(region):
+            masks.append(mask)
+            gaps.append(d)
+    if not masks:
+        return target
+    mine = whole_region(own)
+    joined = [k for k, m in enumerate(masks) if _in_line(mine, whole_region(m), line_up)]
+    if not joined and len(masks) > 1:
+        together = masks[0].copy()
+        for m in masks[1:]:
+            cv2.bitwise_or(together, m, dst=together)
+        if _in_line(mine, whole_region(together), line_up):
+            joined = list(range(len(masks)))
+    if not joined or sum(cv2.countNonZero(masks[k]) for k in joined) > JOIN_AREA * cv2.countNonZero(own):
+        return target
+    union = own.copy()
+    for k in joined:
+        cv2.bitwise_or(union, masks[k], dst=union)
+    # the gaps closed by a disc just wider than the widest of them
+    union = cv2.morphologyEx(union, cv2.MORPH_CLOSE, ellipse(2 * int(np.ceil(max(gaps[k] for k in joined))) + 3))
+    parts = steps.contour_regions(union, 0, max_area)
+    if len(parts) != 1:
+        return target
+    return steps.shifted(parts[0], x0, y0)
+
+
+__all__ = ["join_in_line", "JOIN_GAP"]

@@ -1,0 +1,114 @@
+"""Parts of one object found apart, joined when they lie in line (fastorient.vision.join)."""
+import math
+
+import numpy as np
+import pytest
+
+from fastorient import FastOrient
+from fastorient.vision import join, steps
+from fastorient.vision.axial import axial_difference
+from fastorient.vision.parts import _one_axis
+from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
+
+IMPROVED = FastOrient()
+STEEL = (105, 108, 112)
+
+
+def _rect(u0, u1, v0, v1):
+    return np.array([[u0, v0], [u1, v0], [u1, v1], [u0, v1]], float)
+
+
+def _disc(u, v, r):
+    t = np.linspace(0, 2 * math.pi, 40, endpoint=False)
+    return np.stack([u + r * np.cos(t), v + r * np.sin(t)], 1)
+
+
+def _iou(a, b):
+    return (a & b).sum() / max(1, (a | b).sum())
+
+
+def _scissors(angle, gap):
+    """Blades at the image centre and two rings past their end, ``gap`` pixels (full
+    resolution) of table between them, as the tuning pool's scissors."""
+    return ObjectSpec("scissors", (320, 240), angle, [
+        (_rect(-110, 60, -18, 18), STEEL),
+        (_disc(60 + gap + 26, -24, 26), STEEL), (_disc(60 + gap + 26, 24, 26), STEEL)])
+
+
+@pytest.mark.parametrize("angle", [-1.1, 0.3, 1.4])
+def test_scissors_rings_found_apart_from_the_blades_are_joined_to_them(angle):
+    rng = np.random.default_rng(11)
+    rgb, masks = render([_scissors(angle, 24)], make_background("white", rng), rng)
+    det = IMPROVED.detect(rgb)
+    truth, _ = mask_orientation(masks[0])
+    assert det.found and abs(math.degrees(axial_difference(det.object_angle, truth))) <= 10
+    # the blades alone give an IoU of 0.5-0.57 with the whole
+    assert _iou(det.mask, masks[0]) > 0.75
+
+
+def _pair(angle, side, gap):
+    """A bar at the centre and a disc ``gap`` pixels past its end (side=False) or beside it."""
+    along = np.array([math.cos(angle), -math.sin(angle)])
+    across = np.array([math.sin(angle), math.cos(angle)])
+    centre = np.array([320.0, 240.0])
+    bar = ObjectSpec("bar", tuple(centre), angle, [(_rect(-90, 90, -18, 18), STEEL)])
+    offset = across * (18 + gap + 30) if side else along * (90 + gap + 30)
+    disc = ObjectSpec("disc", tuple(centre + offset), angle, [(_disc(0, 0, 30), STEEL)])
+    return [bar, disc]
+
+
+@pytest.mark.parametrize("side, gap", [(True, 24), (False, 60)])
+def test_a_disc_beside_a_bar_or_far_past_its_end_is_not_joined(side, gap):
+    rng = np.random.default_rng(12)
+    rgb, masks = render(_pair(0.5, side, gap), make_background("white", rng), rng)
+    det = IMPROVED.detect(rgb)
+    assert det.found and (det.mask & masks[1]).sum() == 0
+    assert _iou(det.mask, masks[0]) > 0.8
+
+
+def test_a_disc_a_few_pixels_past_a_bars_end_is_joined():
+    rng = np.random.default_rng(12)
+    rgb, masks = render(_pair(0.5, False, 24), make_background("white", rng), rng)
+    det = IMPROVED.detect(rgb)
+    assert det.found and (det.mask & masks[1]).sum() > 0.8 * masks[1].sum()
+
+
+def test_without_regions_near_it_the_target_is_returned_as_it_is():
+    mask = np.zeros((120, 160), np.uint8)
+    mask[50:60, 20:100] = 255
+    mask[50:60, 120:150] = 255  # 20 px past its end
+    regions = steps.contour_regions(mask, 10)
+    bar = max(regions, key=lambda r: r.area)
+    assert join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120)) is bar
+    mask[50:60, 100:103] = 0
+    mask[50:60, 103:120] = 255  # now 3 px past it
+    regions = steps.contour_regions(mask, 10)
+    bar = max(regions, key=lambda r: r.area)
+    joined = join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120))
+    assert joined is not bar and joined.bbox == (20, 50, 130, 10)
+
+
+def test_a_target_at_the_image_border_joined_stays_inside_the_image():
+    mask = np.zeros((120, 160), np.uint8)
+    mask[0:8, 20:100] = 255  # the target, cut by the border
+    mask[1:8, 104:130] = 255
+    regions = steps.contour_regions(mask, 10)
+    bar = max(regions, key=lambda r: r.area)
+    joined = join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120))
+    x, y, w, h = joined.bbox
+    assert joined is not bar and x >= 0 and y >= 0 and x + w <= 160 and y + h <= 120
+    assert int(joined.contour[..., 1].min()) >= 0
+
+
+def test_a_region_cut_by_the_border_or_larger_than_the_target_is_not_joined():
+    mask = np.zeros((120, 160), np.uint8)
+    mask[50:60, 20:100] = 255
+    mask[50:60, 104:160] = 255  # past its end, reaching the right border
+    regions = steps.contour_regions(mask, 10)
+    bar = max(regions, key=lambda r: r.area)
+    assert join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120)) is bar
+    mask[:, 140:] = 0
+    mask[36:74, 104:140] = 255  # inside the image, but 1.7 times the bar
+    regions = steps.contour_regions(mask, 10)
+    bar = min(regions, key=lambda r: r.area)
+    assert join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120)) is bar
