@@ -102,13 +102,28 @@ def test_a_target_at_the_image_border_joined_stays_inside_the_image():
 
 def test_a_region_cut_by_the_border_or_larger_than_the_target_is_not_joined():
     mask = np.zeros((120, 160), np.uint8)
-    mask[50:60, 20:100] = 255
-    mask[50:60, 104:160] = 255  # past its end, reaching the right border
+    mask[50:60, 20:110] = 255
+    mask[42:68, 114:160] = 255  # a blob past its end, reaching the right border
     regions = steps.contour_regions(mask, 10)
-    bar = max(regions, key=lambda r: r.area)
+    bar = min(regions, key=lambda r: r.area)
     assert join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120)) is bar
-    mask[:, 140:] = 0
+    mask[:, 20:] = 0
+    mask[50:60, 20:100] = 255
     mask[36:74, 104:140] = 255  # inside the image, but 1.7 times the bar
     regions = steps.contour_regions(mask, 10)
     bar = min(regions, key=lambda r: r.area)
     assert join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120)) is bar
+
+
+def test_a_handle_cut_by_the_border_is_joined_to_its_shaft_across_the_ferrule():
+    """A screwdriver seen near the end of an approach (the teleop scene): the handle reaches the
+    border and is larger than the thin shaft at the centre, and a ferrule of the table's gray
+    lies between them; both are elongated along one axis, so neither the border nor the area
+    limit applies, and the gap may be as wide as 0.75 of the handle's width."""
+    mask = np.zeros((160, 213), np.uint8)
+    mask[60:90, 0:80] = 255  # the handle
+    mask[72:78, 88:150] = 255  # the shaft, 8 px on
+    regions = steps.contour_regions(mask, 10)
+    shaft = min(regions, key=lambda r: r.area)
+    joined = join.join_in_line(shaft, regions, _one_axis, 1e9, (213, 160))
+    assert joined is not shaft and joined.bbox == (0, 60, 150, 30)

@@ -8,12 +8,17 @@ outline is not the object's. A region found apart is joined to the target when
 - it comes within :data:`JOIN_WIDTHS` widths of the target, or of itself when it is the more
   elongated (at least :data:`JOIN_GAP` pixels): a contact line or a pivot, not a stretch of
   table;
-- and it lies past one of the target's ends on its axis, or the target past one of its own
+- it lies past one of the target's ends on its axis, or the target past one of its own
   (``line_up`` and :func:`~fastorient.vision.thin.end_to_end`): alone, or all such regions
-  taken as one (the two rings, neither of which lies on the blades' axis by itself).
+  taken as one (the two rings, neither of which lies on the blades' axis by itself);
+- it is not cut by the image border (an object of unknown extent, a bottle beside the view);
+- and all that is joined holds at most :data:`JOIN_AREA` times the target's pixels.
 
-Two objects that lie end to end, a gap of a few pixels apart, are joined too; side by side
-they are not.
+Two parts both elongated along one axis (``parts.along_one_axis``: a screwdriver's handle and
+its shaft, with a ferrule of the table's gray between them) are one object's whatever their
+sizes and the border: the last two conditions do not apply to them, and the gap may be as wide
+as JOIN_WIDTHS of the wider one. Two objects that lie end to end, a gap of a few pixels apart,
+are joined too; side by side they are not.
 """
 from __future__ import annotations
 
@@ -24,6 +29,7 @@ import numpy as np
 
 from fastorient.vision import steps
 from fastorient.vision.kernels import ellipse
+from fastorient.vision.parts import along_one_axis
 from fastorient.vision.thin import end_to_end, whole_region
 
 #: A region at most this many widths of the more elongated of the two (its minor axis) from the
@@ -68,11 +74,13 @@ def join_in_line(target: steps.Region, others: Sequence[steps.Region], line_up: 
         image_size: ``(width, height)`` of the image they are in.
     """
     def limit(region):
+        if along_one_axis(region, target):
+            return max(JOIN_GAP, JOIN_WIDTHS * max(region.minor_axis, target.minor_axis))
         p = region if region.elongation >= target.elongation else target
         return max(JOIN_GAP, JOIN_WIDTHS * p.minor_axis)
 
     near = [r for r in others if r is not target and _box_gap(r.bbox, target.bbox) <= limit(r)
-            and not _cut_by_border(r.bbox, image_size)]
+            and (along_one_axis(r, target) or not _cut_by_border(r.bbox, image_size))]
     if not near:
         return target
     # the box of all of them, clipped to the image: the closing below adds nothing outside it
@@ -92,12 +100,14 @@ def join_in_line(target: steps.Region, others: Sequence[steps.Region], line_up: 
     gap = cv2.distanceTransform(cv2.bitwise_not(own), cv2.DIST_L2, 3)
     masks: List[np.ndarray] = []
     gaps: List[float] = []
+    axis: List[bool] = []
     for region in near:
         mask = drawn(region)
         d = cv2.minMaxLoc(gap, mask)[0]
         if cv2.countNonZero(cv2.bitwise_and(mask, own)) == 0 and d <= limit(region):
             masks.append(mask)
             gaps.append(d)
+            axis.append(along_one_axis(region, target))
     if not masks:
         return target
     mine = whole_region(own)
@@ -108,7 +118,8 @@ def join_in_line(target: steps.Region, others: Sequence[steps.Region], line_up: 
             cv2.bitwise_or(together, m, dst=together)
         if _in_line(mine, whole_region(together), line_up):
             joined = list(range(len(masks)))
-    if not joined or sum(cv2.countNonZero(masks[k]) for k in joined) > JOIN_AREA * cv2.countNonZero(own):
+    if not joined or sum(cv2.countNonZero(masks[k]) for k in joined
+                         if not axis[k]) > JOIN_AREA * cv2.countNonZero(own):
         return target
     union = own.copy()
     for k in joined:

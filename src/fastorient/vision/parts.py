@@ -34,7 +34,7 @@ MIN_PART_SHARE = 0.15
 #: part's minor axis lengths of its long axis.
 LINE_UP_MINOR = 0.75
 #: Two parts elongated at least this much, whose axes and the line between their centroids
-#: agree within AXIS_ANGLE (radians), lie along one axis: one object (:func:`_along_one_axis`).
+#: agree within AXIS_ANGLE (radians), lie along one axis: one object (:func:`along_one_axis`).
 AXIS_ELONGATION = 2.0
 AXIS_ANGLE = math.radians(10.0)
 #: A part whose bounding box lies this much inside the other's is enclosed (a label).
@@ -83,7 +83,7 @@ def _line_up(a: steps.Region, b: steps.Region) -> bool:
     return abs(-s * dx + c * dy) <= LINE_UP_MINOR * max(p.minor_axis, 1.0)
 
 
-def _along_one_axis(a: steps.Region, b: steps.Region) -> bool:
+def along_one_axis(a: steps.Region, b: steps.Region) -> bool:
     """Whether both parts are elongated (:data:`AXIS_ELONGATION`) along one direction, and the
     line between their centroids runs along it too (:data:`AXIS_ANGLE`): a screwdriver's
     handle and its shaft, which :func:`_line_up` parts when the shaft, found in part and a few
@@ -98,8 +98,8 @@ def _along_one_axis(a: steps.Region, b: steps.Region) -> bool:
 
 def _one_axis(a: steps.Region, b: steps.Region) -> bool:
     """Whether two parts lie as one object's along one axis (:func:`_line_up` or
-    :func:`_along_one_axis`)."""
-    return _line_up(a, b) or _along_one_axis(a, b)
+    :func:`along_one_axis`)."""
+    return _line_up(a, b) or along_one_axis(a, b)
 
 
 def _wholes_end_to_end(a: steps.Region, b: steps.Region) -> bool:
