@@ -49,11 +49,6 @@ def _box_gap(a, b) -> int:
     return max(bx - (ax + aw), ax - (bx + bw), by - (ay + ah), ay - (by + bh), 0)
 
 
-def _cut_by_border(box, image_size) -> bool:
-    x, y, w, h = box
-    return x <= 0 or y <= 0 or x + w >= image_size[0] or y + h >= image_size[1]
-
-
 def _in_line(a: steps.Region, b: steps.Region, line_up: Callable) -> bool:
     """Whether the less elongated of two regions lies past an end of the other, on its axis."""
     p, q = (a, b) if a.elongation >= b.elongation else (b, a)
@@ -73,22 +68,29 @@ def join_in_line(target: steps.Region, others: Sequence[steps.Region], line_up: 
         max_area: the largest region, pixels.
         image_size: ``(width, height)`` of the image they are in.
     """
-    def limit(region):
-        if along_one_axis(region, target):
-            return max(JOIN_GAP, JOIN_WIDTHS * max(region.minor_axis, target.minor_axis))
-        p = region if region.elongation >= target.elongation else target
-        return max(JOIN_GAP, JOIN_WIDTHS * p.minor_axis)
-
-    near = [r for r in others if r is not target and _box_gap(r.bbox, target.bbox) <= limit(r)
-            and (along_one_axis(r, target) or not _cut_by_border(r.bbox, image_size))]
+    near = []  # (region, along one axis with the target, its gap limit)
+    for region in others:
+        if region is target:
+            continue
+        axis = along_one_axis(region, target)
+        if axis:
+            limit = max(JOIN_GAP, JOIN_WIDTHS * max(region.minor_axis, target.minor_axis))
+        else:
+            p = region if region.elongation >= target.elongation else target
+            limit = max(JOIN_GAP, JOIN_WIDTHS * p.minor_axis)
+        if _box_gap(region.bbox, target.bbox) > limit:
+            continue
+        if axis or not steps.cut_by_border(region, image_size):
+            near.append((region, axis, limit))
     if not near:
         return target
     # the box of all of them, clipped to the image: the closing below adds nothing outside it
-    reach = 2 * int(np.ceil(max(limit(r) for r in near))) + 2
-    x0 = max(0, min(r.bbox[0] for r in near + [target]) - reach)
-    y0 = max(0, min(r.bbox[1] for r in near + [target]) - reach)
-    x1 = min(image_size[0], max(r.bbox[0] + r.bbox[2] for r in near + [target]) + reach)
-    y1 = min(image_size[1], max(r.bbox[1] + r.bbox[3] for r in near + [target]) + reach)
+    boxes = [r.bbox for r, _, _ in near] + [target.bbox]
+    reach = 2 * int(np.ceil(max(limit for _, _, limit in near))) + 2
+    x0 = max(0, min(b[0] for b in boxes) - reach)
+    y0 = max(0, min(b[1] for b in boxes) - reach)
+    x1 = min(image_size[0], max(b[0] + b[2] for b in boxes) + reach)
+    y1 = min(image_size[1], max(b[1] + b[3] for b in boxes) + reach)
     offset = np.array([-x0, -y0])
 
     def drawn(region):
@@ -101,13 +103,13 @@ def join_in_line(target: steps.Region, others: Sequence[steps.Region], line_up: 
     masks: List[np.ndarray] = []
     gaps: List[float] = []
     axis: List[bool] = []
-    for region in near:
+    for region, along, limit in near:
         mask = drawn(region)
         d = cv2.minMaxLoc(gap, mask)[0]
-        if cv2.countNonZero(cv2.bitwise_and(mask, own)) == 0 and d <= limit(region):
+        if cv2.countNonZero(cv2.bitwise_and(mask, own)) == 0 and d <= limit:
             masks.append(mask)
             gaps.append(d)
-            axis.append(along_one_axis(region, target))
+            axis.append(along)
     if not masks:
         return target
     mine = whole_region(own)
@@ -125,7 +127,8 @@ def join_in_line(target: steps.Region, others: Sequence[steps.Region], line_up: 
     for k in joined:
         cv2.bitwise_or(union, masks[k], dst=union)
     # the gaps closed by a disc just wider than the widest of them
-    union = cv2.morphologyEx(union, cv2.MORPH_CLOSE, ellipse(2 * int(np.ceil(max(gaps[k] for k in joined))) + 3))
+    widest = int(np.ceil(max(gaps[k] for k in joined)))
+    union = cv2.morphologyEx(union, cv2.MORPH_CLOSE, ellipse(2 * widest + 3))
     parts = steps.contour_regions(union, 0, max_area)
     if len(parts) != 1:
         return target

@@ -401,6 +401,12 @@ def covers_centre(region: Region, image_size: Tuple[int, int]) -> bool:
             and cv2.pointPolygonTest(region.contour, (cx, cy), False) >= 0)
 
 
+def cut_by_border(region: Region, image_size: Tuple[int, int]) -> bool:
+    """Whether ``region``'s bounding box reaches an edge of the image."""
+    x, y, w, h = region.bbox
+    return x <= 0 or y <= 0 or x + w >= image_size[0] or y + h >= image_size[1]
+
+
 def gripper_angle(object_angle: float) -> float:
     """The gripper axis: perpendicular to the object's long axis, in (-pi/2, pi/2].
 

@@ -16,6 +16,7 @@ import cv2
 import numpy as np
 
 from fastorient.vision import evidence, steps
+from fastorient.vision.steps import cut_by_border
 from fastorient.vision.evidence import stands_out
 from fastorient.vision.flood import flood, outline_on_edge, sharp_new_outline
 from fastorient.vision.foreground import drop_target_colours, edge_gradient, edge_mask
@@ -272,12 +273,6 @@ def stands_out_at(work: np.ndarray, region: steps.Region, rgb: np.ndarray, scale
         return stands_out(work, inside, region.bbox)
     grown = cv2.resize(inside, (int(round(w * f)), int(round(h * f))), interpolation=cv2.INTER_NEAREST)
     return stands_out(view, np.ascontiguousarray(grown[:bh, :bw]), (bx, by, bw, bh))
-
-
-def cut_by_border(region: steps.Region, size) -> bool:
-    """Whether ``region``'s bounding box reaches an edge of the image."""
-    x, y, w, h = region.bbox
-    return x <= 0 or y <= 0 or x + w >= size[0] or y + h >= size[1]
 
 
 def at_centre(region: steps.Region, size) -> bool:
