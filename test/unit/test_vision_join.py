@@ -1,8 +1,11 @@
 """Parts of one object found apart, joined when they lie in line (fastorient.vision.join)."""
 import math
 
+import cv2
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fastorient import FastOrient
 from fastorient.vision import join, steps
@@ -127,3 +130,46 @@ def test_a_handle_cut_by_the_border_is_joined_to_its_shaft_across_the_ferrule():
     shaft = min(regions, key=lambda r: r.area)
     joined = join.join_in_line(shaft, regions, _one_axis, 1e9, (213, 160))
     assert joined is not shaft and joined.bbox == (0, 60, 150, 30)
+
+
+_PIECE = st.tuples(st.integers(1, 6), st.integers(5, 40), st.integers(4, 30), st.integers(-8, 8))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(-30, 100), st.integers(-5, 145), st.integers(30, 90), st.integers(4, 14),
+       st.lists(_PIECE, min_size=1, max_size=3), st.booleans())
+def test_a_joined_region_holds_the_target_and_stays_inside_the_image(x, yc, length, width, pieces,
+                                                                     upright):
+    """A bar and pieces a few pixels past its end, anywhere in a 140x140 image (cut by its
+    border or not, lying or upright): the join returns the bar's region, or one region inside
+    the image that holds all of its pixels."""
+    mask = np.zeros((140, 140), np.uint8)
+
+    def box(x0, x1, y0, y1):
+        mask[max(0, y0):max(0, y1), max(0, x0):max(0, x1)] = 255
+
+    box(x, x + length, yc - width // 2, yc + (width + 1) // 2)
+    end = x + length
+    for gap, long, wide, across in pieces:
+        box(end + gap, end + gap + long, yc + across - wide // 2, yc + across + (wide + 1) // 2)
+        end += gap + long
+    if upright:
+        mask = np.ascontiguousarray(mask.T)
+    regions = steps.contour_regions(mask, 10)
+    px, py = min(139, max(0, x + length // 2)), min(139, max(0, yc))
+    px, py = (py, px) if upright else (px, py)
+    held = [r for r in regions if cv2.pointPolygonTest(r.contour, (float(px), float(py)), False) >= 0]
+    if not held:
+        return
+    target = held[0]
+    out = join.join_in_line(target, regions, _one_axis, 1e9, (140, 140))
+    if out is target:
+        return
+    bx, by, bw, bh = out.bbox
+    assert bx >= 0 and by >= 0 and bx + bw <= 140 and by + bh <= 140
+    assert out.contour[..., 0].min() >= 0 and out.contour[..., 1].min() >= 0
+    assert out.contour[..., 0].max() < 140 and out.contour[..., 1].max() < 140
+    own, joined = steps.contour_roi(target), np.zeros((140, 140), np.uint8)
+    cv2.drawContours(joined, [out.contour], -1, 255, cv2.FILLED)
+    tx, ty, tw, th = target.bbox
+    assert cv2.countNonZero(cv2.bitwise_and(own, cv2.bitwise_not(joined[ty:ty + th, tx:tx + tw]))) == 0
