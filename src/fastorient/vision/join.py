@@ -9,7 +9,7 @@ outline is not the object's. A region found apart is joined to the target when
   elongated (at least :data:`JOIN_GAP` pixels): a contact line or a pivot, not a stretch of
   table;
 - it lies past one of the target's ends on its axis, or the target past one of its own
-  (``line_up`` and :func:`~fastorient.vision.thin.end_to_end`): alone, or all such regions
+  (``line_up`` and :func:`~fastorient.vision.thin.in_line`): alone, or all such regions
   taken as one (the two rings, neither of which lies on the blades' axis by itself);
 - it is not cut by the image border (an object of unknown extent, a bottle beside the view);
 - and all that is joined holds at most :data:`JOIN_AREA` times the target's pixels.
@@ -30,7 +30,7 @@ import numpy as np
 from fastorient.vision import steps
 from fastorient.vision.kernels import ellipse
 from fastorient.vision.parts import along_one_axis
-from fastorient.vision.thin import end_to_end, whole_region
+from fastorient.vision.thin import in_line, whole_region
 
 #: A region at most this many widths of the more elongated of the two (its minor axis) from the
 #: target, or JOIN_GAP pixels (working scale), may be a part of it: a contact line, or the
@@ -47,12 +47,6 @@ def _box_gap(a, b) -> int:
     ax, ay, aw, ah = a
     bx, by, bw, bh = b
     return max(bx - (ax + aw), ax - (bx + bw), by - (ay + ah), ay - (by + bh), 0)
-
-
-def _in_line(a: steps.Region, b: steps.Region, line_up: Callable) -> bool:
-    """Whether the less elongated of two regions lies past an end of the other, on its axis."""
-    p, q = (a, b) if a.elongation >= b.elongation else (b, a)
-    return end_to_end(p, q, line_up)
 
 
 def join_in_line(target: steps.Region, others: Sequence[steps.Region], line_up: Callable,
@@ -113,12 +107,12 @@ def join_in_line(target: steps.Region, others: Sequence[steps.Region], line_up: 
     if not masks:
         return target
     mine = whole_region(own)
-    joined = [k for k, m in enumerate(masks) if _in_line(mine, whole_region(m), line_up)]
+    joined = [k for k, m in enumerate(masks) if in_line(mine, whole_region(m), line_up)]
     if not joined and len(masks) > 1:
         together = masks[0].copy()
         for m in masks[1:]:
             cv2.bitwise_or(together, m, dst=together)
-        if _in_line(mine, whole_region(together), line_up):
+        if in_line(mine, whole_region(together), line_up):
             joined = list(range(len(masks)))
     if not joined or sum(cv2.countNonZero(masks[k]) for k in joined
                          if not axis[k]) > JOIN_AREA * cv2.countNonZero(own):

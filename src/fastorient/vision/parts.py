@@ -24,7 +24,7 @@ from fastorient.vision import steps
 from fastorient.vision.axial import axial_difference
 from fastorient.vision.cut import cut_touching
 from fastorient.vision.kernels import ellipse
-from fastorient.vision.thin import MIN_SOLIDITY_TO_SPLIT, end_to_end, thin_part, whole_region
+from fastorient.vision.thin import MIN_SOLIDITY_TO_SPLIT, in_line, thin_part, whole_region
 
 #: Two chromaticities closer than this (rg chromaticity, times 255) are one colour.
 MIN_CHROMA_DISTANCE = 40.0
@@ -105,8 +105,7 @@ def _one_axis(a: steps.Region, b: steps.Region) -> bool:
 def _wholes_end_to_end(a: steps.Region, b: steps.Region) -> bool:
     """Whether all of one colour lies beyond an end of all of the other, on its axis (the two
     rings of scissors past the blades: neither ring alone lies on the blades' axis)."""
-    p, q = (a, b) if a.elongation >= b.elongation else (b, a)
-    return end_to_end(p, q, _line_up)
+    return in_line(a, b, _line_up)
 
 
 def _enclosed(inner: steps.Region, outer: steps.Region) -> bool:

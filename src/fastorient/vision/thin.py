@@ -217,6 +217,13 @@ def end_to_end(part: steps.Region, other: steps.Region, line_up) -> bool:
     return abs(along) >= END_SHARE * part.major_axis
 
 
+def in_line(a: steps.Region, b: steps.Region, line_up) -> bool:
+    """:func:`end_to_end` with the more elongated of two regions as the axis: whether the other
+    lies past one of its ends (rings past the blades, whichever of them is the target)."""
+    p, q = (a, b) if a.elongation >= b.elongation else (b, a)
+    return end_to_end(p, q, line_up)
+
+
 def _distance(region: steps.Region, cx: float, cy: float) -> float:
     return math.hypot(region.centroid[0] - cx, region.centroid[1] - cy)
 
@@ -226,5 +233,5 @@ def _nearest(parts, px: int, py: int) -> steps.Region:
     return max(parts, key=lambda r: cv2.pointPolygonTest(r.contour, (float(px), float(py)), True))
 
 
-__all__ = ["thin_part", "local_thickness", "end_to_end", "whole_region", "THICKNESS_RATIO",
+__all__ = ["thin_part", "local_thickness", "end_to_end", "in_line", "whole_region", "THICKNESS_RATIO",
            "OPEN_RADIUS", "MIN_ELONGATION", "END_SHARE", "MAX_CONTACT"]
