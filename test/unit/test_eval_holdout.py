@@ -58,6 +58,22 @@ def test_summary_totals_leave_out_informational_classes():
     assert "covers_view" in S.table({"improved": s}, ["metallic", "covers_view"], ("covers_view",))
 
 
+def test_in_the_paper_terms_a_part_on_the_axis_counts_and_a_union_does_not():
+    target = _rect()
+    other = _rect(x0=440, x1=640, y0=100, y1=400)
+    truth = truth_meta(target)
+    rows = [S.score_masks(True, _rect(x0=200, x1=280), math.radians(5), target, other, truth),
+            S.score_masks(True, _rect(x0=200, x1=280), math.radians(15), target, other, truth),
+            S.score_masks(True, target | other, 0.0, target, other, truth),
+            S.score_masks(False, None, float("nan"), target, other, truth)]
+    assert [r["category"] for r in rows] == ["partial", "partial", "incorrect", "none"]
+    s = S.summarise([({"cls": "metallic"}, {"improved": r}) for r in rows])["improved"]["metallic"]
+    assert s["detected_pct"] == 0 and s["within10_pct"] == 0
+    assert s["on_target_pct"] == 50 and s["axis10_pct"] == 25 and s["axis20_pct"] == 50
+    text = S.paper_terms_table({"improved": {"metallic": s, "total": s}}, ["metallic"])
+    assert "| metallic | 4 | 50.0 | 25.0 | 50.0 |" in text
+
+
 def test_cache_round_trip(tmp_path):
     rng = np.random.default_rng(0)
     rgb = rng.integers(0, 256, (48, 64, 3), dtype=np.uint8)

@@ -58,6 +58,8 @@ def run(pool: str, n_per_class: int, seed: int, out, modes, workers: int = 1, ca
     md = [f"# FastOrient on the hard cases, pool `{pool}`", "",
           f"`{cmd}` -- {len(results)} cases in {elapsed:.0f} s ({workers} workers).", "",
           tab, "", "Outcomes:", "", S.categories_table(summary, classes), "",
+          "In the paper's terms (found in full or in part; see the rules):", "",
+          S.paper_terms_table(summary, classes, INFORMATIONAL), "",
           "## Classes", ""] + [f"- `{k}`: {v}" for k, v in DESCRIPTIONS.items() if k in classes] + [
           "", "## Scenes", "",
           "PyBullet TinyRenderer with shadows, 640x480, 75 degrees diagonal field of view (the "

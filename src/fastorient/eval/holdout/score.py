@@ -15,6 +15,15 @@ Rules (one frame, one detection):
   the true long axis at most 10 degrees. Its rate is over the elongated cases (a miss counts
   as a failure).
 
+In the paper's terms (its Section IV, where a detection counts when the object is found, in
+full or in part, and an orientation allows the grasp within 20 degrees), beside the rules above:
+
+- *found on the target*: ``complete`` or ``partial`` (the paper's "detected", 94.8%, counts its
+  partial detections);
+- *axis within 10 deg* / *within 20 deg*: elongated, found on the target, and the axis within
+  10 (:data:`TOLERANCE_DEG`) or 20 (:data:`PAPER_TOLERANCE_DEG`: the paper's "grasping is still
+  allowed") degrees, over the elongated cases. A part with the object's axis passes these.
+
 ``covers_view`` (the object covers the whole frame, no table is seen): there is no outline and
 no axis to find in that frame; a wrist controller should keep its last estimate. Its row
 reports how often something is found (``found %``) and is left out of the totals.
@@ -30,6 +39,9 @@ from fastorient.vision.axial import axial_difference
 
 IOU_DETECTED = 0.5
 TOLERANCE_DEG = 10.0
+PAPER_TOLERANCE_DEG = 20.0
+#: The categories of a detection on the target, in the paper's terms.
+ON_TARGET = ("complete", "partial")
 
 
 def score_masks(found: bool, det_mask, angle: float, target: np.ndarray, other: np.ndarray,
@@ -93,7 +105,14 @@ def _stats(rows) -> dict:
     for r in rows:
         cats[r["category"]] += 1
     errs = [r["error_deg"] for r in el if r["detected"] and r["error_deg"] is not None]
+
+    def axis_within(tolerance):
+        return _pct(sum(r["category"] in ON_TARGET and r["error_deg"] is not None
+                        and r["error_deg"] <= tolerance for r in el), len(el))
+
     return {"n": n, "found_pct": _pct(sum(r["found"] for r in rows), n),
+            "on_target_pct": _pct(sum(r["category"] in ON_TARGET for r in rows), n),
+            "axis10_pct": axis_within(TOLERANCE_DEG), "axis20_pct": axis_within(PAPER_TOLERANCE_DEG),
             "detected_pct": _pct(sum(r["detected"] for r in rows), n),
             "elongated_n": len(el), "within10_pct": _pct(sum(r["within10"] for r in el), len(el)),
             "median_error_deg": float(np.median(errs)) if errs else float("nan"),
@@ -122,6 +141,25 @@ def table(summary: dict, classes, informational=()) -> str:
             cells += [_f(det), str(s["elongated_n"]), _f(s["within10_pct"])]
         name = f"**{label}**" if cls == "total" else label
         lines.append(f"| {name} | {first['n']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def paper_terms_table(summary: dict, classes, informational=()) -> str:
+    """The per-class figures in the paper's terms (module docstring), informational classes
+    left out."""
+    modes = [m for m in ("improved", "paper") if m in summary]
+    head = "| class | n | " + " | ".join(
+        f"{m} found on the target % | {m} axis within 10° % | {m} within 20° %" for m in modes) + " |"
+    lines = [head, "|" + "---|" * (2 + 3 * len(modes))]
+    for cls in [c for c in classes if c not in informational] + ["total"]:
+        if not any(cls in summary[m] for m in modes):
+            continue
+        cells = []
+        for m in modes:
+            s = summary[m][cls]
+            cells += [_f(s["on_target_pct"]), _f(s["axis10_pct"]), _f(s["axis20_pct"])]
+        name = f"**{cls}**" if cls == "total" else cls
+        lines.append(f"| {name} | {summary[modes[0]][cls]['n']} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
