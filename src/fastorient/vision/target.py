@@ -119,8 +119,16 @@ PART_GROWTH = 1.3
 SURE_ADDED = 0.5
 #: ... or when it holds only this share of the colour target (which took in some table beside
 #: the object too: its cast shadow, a strip of grain) and the cue is sure of what it adds to
-#: the level SURE_OVERRULED (a step in the image is not enough there: tiles' edges are steps) ...
+#: the level SURE_PART_OVERRULED (a step in the image is not enough there: tiles' edges are
+#: steps; at 0.65 ``bench/holdout_check.py`` loses a frame on tiles) ...
 SURE_PART_SHARE = 0.6
+SURE_PART_OVERRULED = 0.7
+#: ... or when it shares no pixel with the colour target, is nearer the image centre
+#: (:func:`~fastorient.vision.steps.centre_rank`) and the cue is sure of it to SURE_ADDED (all
+#: of it is added): the colour cues found another object, or a mark, beside the larger one that
+#: the cue found (the colour target is then "object" to the cue too, which is why
+#: MIN_OBJECT_SHARE does not replace it; on a plain table the cue's faint disc over the centre,
+#: 0.1-0.2 sure, is not such an object) ...
 #: ... or when the colour target is away from the image centre (neither covers it nor is near
 #: it) and the learned cue's is at the centre, shares no pixel with it and is sure of it to
 #: that level: another object, nearer the centre, that the colour cues took for table (clutter
@@ -140,7 +148,8 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     """``target``, or the learned cue's (:mod:`fastorient.vision.pixels`) target when the colour
     cues found none, or one away from the centre while the cue is sure of another object at it
     (:data:`SURE_OVERRULED`), or one that is mostly table or a part to the learned cue, or a
-    part with some table beside it (see :data:`MIN_OBJECT_SHARE` and what follows it). Asked
+    part with some table beside it, or another object beside the larger one that the cue found
+    nearer the centre (see :data:`MIN_OBJECT_SHARE` and what follows it). Asked
     when the colour cues found no target, or one that neither covers nor is near the image
     centre, or is cut by the image border (:func:`cut_by_border`), or whose outline is not on
     an edge (:func:`~fastorient.vision.flood.outline_on_edge`);
@@ -176,13 +185,16 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     drawn = np.zeros((h, w), np.uint8)
     cv2.drawContours(drawn, [learned.contour], -1, 255, thickness=cv2.FILLED)
     held = cv2.countNonZero(cv2.bitwise_and(drawn[y:y + bh, x:x + bw], inside))
+    if (held == 0 and steps.centre_rank(learned, size) < steps.centre_rank(target, size)
+            and cv2.mean(values, drawn)[0] >= SURE_ADDED):
+        return learned
     if held < SURE_PART_SHARE * n_inside:
         return target
     added = drawn  # the learned region less the colour target
     added[y:y + bh, x:x + bw] = cv2.bitwise_and(added[y:y + bh, x:x + bw], cv2.bitwise_not(inside))
     sure = cv2.mean(values, added)[0]
     if held < PART_SHARE * n_inside:
-        return learned if sure >= SURE_OVERRULED else target
+        return learned if sure >= SURE_PART_OVERRULED else target
     if sure >= SURE_ADDED:
         return learned
     if adds_cast_shadow(work, learned, target, (0, 0), models):
