@@ -185,6 +185,8 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     drawn = np.zeros((h, w), np.uint8)
     cv2.drawContours(drawn, [learned.contour], -1, 255, thickness=cv2.FILLED)
     held = cv2.countNonZero(cv2.bitwise_and(drawn[y:y + bh, x:x + bw], inside))
+    # another object, larger and nearer the centre, beside the colour target (see the notes
+    # above SURE_OVERRULED)
     if (held == 0 and steps.centre_rank(learned, size) < steps.centre_rank(target, size)
             and cv2.mean(values, drawn)[0] >= SURE_ADDED):
         return learned
