@@ -8,7 +8,7 @@ import pytest
 from fastorient import FastOrient
 from fastorient.vision import cut, steps
 from fastorient.vision.axial import axial_difference
-from fastorient.vision.parts import _line_up, _one_axis
+from fastorient.vision.parts import _line_up, one_axis
 from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
 
 IMPROVED = FastOrient()
@@ -119,4 +119,4 @@ def test_a_cut_that_parts_one_ring_off_scissors_is_not_made():
     mask = np.zeros((160, 213), np.uint8)
     cv2.fillPoly(mask, [np.array(_SCISSORS, np.int32)], 255)
     region = max(steps.contour_regions(mask, 10), key=lambda r: r.area)
-    assert cut.cut_touching(region, 50, (213, 160), _one_axis) is region
+    assert cut.cut_touching(region, 50, (213, 160), one_axis) is region

@@ -289,6 +289,6 @@ def test_a_handle_and_a_thin_shaft_a_few_degrees_apart_lie_along_one_axis():
     handle = _bar_region((60, 80), 0.0, 80, 24)
     shaft = _bar_region((100 + 30 * math.cos(turn), 80 - 30 * math.sin(turn)), turn, 60, 3)
     assert not parts._line_up(handle, shaft)
-    assert parts._one_axis(handle, shaft)
+    assert parts.one_axis(handle, shaft)
     beside = _bar_region((60, 110), 0.0, 80, 24)
-    assert not parts._one_axis(handle, beside)
+    assert not parts.one_axis(handle, beside)

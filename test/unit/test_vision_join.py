@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from fastorient import FastOrient
 from fastorient.vision import join, steps
 from fastorient.vision.axial import axial_difference
-from fastorient.vision.parts import _one_axis
+from fastorient.vision.parts import one_axis
 from fastorient.vision.synthetic import ObjectSpec, make_background, mask_orientation, render
 
 IMPROVED = FastOrient()
@@ -82,12 +82,12 @@ def test_without_regions_near_it_the_target_is_returned_as_it_is():
     mask[50:60, 120:150] = 255  # 20 px past its end
     regions = steps.contour_regions(mask, 10)
     bar = max(regions, key=lambda r: r.area)
-    assert join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120)) is bar
+    assert join.join_in_line(bar, regions, one_axis, 1e9, (160, 120)) is bar
     mask[50:60, 100:103] = 0
     mask[50:60, 103:120] = 255  # now 3 px past it
     regions = steps.contour_regions(mask, 10)
     bar = max(regions, key=lambda r: r.area)
-    joined = join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120))
+    joined = join.join_in_line(bar, regions, one_axis, 1e9, (160, 120))
     assert joined is not bar and joined.bbox == (20, 50, 130, 10)
 
 
@@ -97,7 +97,7 @@ def test_a_target_at_the_image_border_joined_stays_inside_the_image():
     mask[1:8, 104:130] = 255
     regions = steps.contour_regions(mask, 10)
     bar = max(regions, key=lambda r: r.area)
-    joined = join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120))
+    joined = join.join_in_line(bar, regions, one_axis, 1e9, (160, 120))
     x, y, w, h = joined.bbox
     assert joined is not bar and x >= 0 and y >= 0 and x + w <= 160 and y + h <= 120
     assert int(joined.contour[..., 1].min()) >= 0
@@ -109,13 +109,13 @@ def test_a_region_cut_by_the_border_or_larger_than_the_target_is_not_joined():
     mask[42:68, 114:160] = 255  # a blob past its end, reaching the right border
     regions = steps.contour_regions(mask, 10)
     bar = min(regions, key=lambda r: r.area)
-    assert join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120)) is bar
+    assert join.join_in_line(bar, regions, one_axis, 1e9, (160, 120)) is bar
     mask[:, 20:] = 0
     mask[50:60, 20:100] = 255
     mask[36:74, 104:140] = 255  # inside the image, but 1.7 times the bar
     regions = steps.contour_regions(mask, 10)
     bar = min(regions, key=lambda r: r.area)
-    assert join.join_in_line(bar, regions, _one_axis, 1e9, (160, 120)) is bar
+    assert join.join_in_line(bar, regions, one_axis, 1e9, (160, 120)) is bar
 
 
 def test_a_handle_cut_by_the_border_is_joined_to_its_shaft_across_the_ferrule():
@@ -128,7 +128,7 @@ def test_a_handle_cut_by_the_border_is_joined_to_its_shaft_across_the_ferrule():
     mask[72:78, 88:150] = 255  # the shaft, 8 px on
     regions = steps.contour_regions(mask, 10)
     shaft = min(regions, key=lambda r: r.area)
-    joined = join.join_in_line(shaft, regions, _one_axis, 1e9, (213, 160))
+    joined = join.join_in_line(shaft, regions, one_axis, 1e9, (213, 160))
     assert joined is not shaft and joined.bbox == (0, 60, 150, 30)
 
 
@@ -162,7 +162,7 @@ def test_a_joined_region_holds_the_target_and_stays_inside_the_image(x, yc, leng
     if not held:
         return
     target = held[0]
-    out = join.join_in_line(target, regions, _one_axis, 1e9, (140, 140))
+    out = join.join_in_line(target, regions, one_axis, 1e9, (140, 140))
     if out is target:
         return
     bx, by, bw, bh = out.bbox

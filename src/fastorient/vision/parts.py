@@ -96,7 +96,7 @@ def along_one_axis(a: steps.Region, b: steps.Region) -> bool:
                for angle in (a.orientation, b.orientation))
 
 
-def _one_axis(a: steps.Region, b: steps.Region) -> bool:
+def one_axis(a: steps.Region, b: steps.Region) -> bool:
     """Whether two parts lie as one object's along one axis (:func:`_line_up` or
     :func:`along_one_axis`)."""
     return _line_up(a, b) or along_one_axis(a, b)
@@ -151,9 +151,9 @@ def split_touching(work: np.ndarray, target: steps.Region, min_area: float,
         return min(parts, key=lambda r: steps.centroid_distance(r, image_size))
     split = parts
     if split is None:  # one colour: by its outline
-        split = cut_touching(target, min_area, image_size, _one_axis)
+        split = cut_touching(target, min_area, image_size, one_axis)
     if split is target:  # a thin tool against a box
-        return thin_part(target, min_area, image_size, _one_axis)
+        return thin_part(target, min_area, image_size, one_axis)
     return split
 
 
@@ -209,7 +209,7 @@ def _split_by_colour(work, target, min_area, open_kernel
         found.append(part)
         masks.append(part_mask)
     a, b = found
-    if (_one_axis(a, b) or _enclosed(a, b) or _enclosed(b, a)
+    if (one_axis(a, b) or _enclosed(a, b) or _enclosed(b, a)
             or _wholes_end_to_end(*(whole_region(m) for m in masks))):
         return target
     return [steps.shifted(part, x, y) for part in found]

@@ -23,7 +23,7 @@ from fastorient.vision.foreground import drop_target_colours, edge_gradient, edg
 from fastorient.vision.outline import adds_cast_shadow, complete_by_outline
 from fastorient.vision.join import join_in_line
 from fastorient.vision.params import Params
-from fastorient.vision.parts import _one_axis, split_touching
+from fastorient.vision.parts import one_axis, split_touching
 from fastorient.vision.pixels import object_mask, object_values
 
 
@@ -94,7 +94,7 @@ def improved_target(params: Params, rgb: np.ndarray, work: np.ndarray, mask: np.
     whole = complete_by_outline(work, target, p.border_fraction, close, max_area, models, edges)
     target = split_touching(work, whole, min_area, size, close)
     if target is whole:  # parts of it that the colour mask found apart (scissors' rings)
-        target = join_in_line(target, candidates, _one_axis, max_area, size)
+        target = join_in_line(target, candidates, one_axis, max_area, size)
     if outline_on_edge(work, target, p.border_fraction, edges):
         # cut by the image border, it may be a part of an object larger than what is in view
         if at_centre(target, size) and not cut_by_border(target, size):
