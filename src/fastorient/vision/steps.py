@@ -184,7 +184,6 @@ def fill_holes(mask: np.ndarray) -> np.ndarray:
     return cv2.compare(padded[1:-1, 1:-1], 128, cv2.CMP_NE)
 
 
-
 def open_close(mask: np.ndarray, open_kernel: int, close_kernel: int) -> np.ndarray:
     """Opening then closing with elliptical kernels, to remove noise and smooth shapes.
 

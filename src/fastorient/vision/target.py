@@ -185,16 +185,16 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     drawn = np.zeros((h, w), np.uint8)
     cv2.drawContours(drawn, [learned.contour], -1, 255, thickness=cv2.FILLED)
     held = cv2.countNonZero(cv2.bitwise_and(drawn[y:y + bh, x:x + bw], inside))
-    # another object, larger and nearer the centre, beside the colour target (see the notes
-    # above SURE_OVERRULED)
-    if (held == 0 and steps.centre_rank(learned, size) < steps.centre_rank(target, size)
-            and cv2.mean(values, drawn)[0] >= SURE_ADDED):
-        return learned
-    if held < SURE_PART_SHARE * n_inside:
-        return target
     added = drawn  # the learned region less the colour target
     added[y:y + bh, x:x + bw] = cv2.bitwise_and(added[y:y + bh, x:x + bw], cv2.bitwise_not(inside))
     sure = cv2.mean(values, added)[0]
+    # another object, larger and nearer the centre, beside the colour target (all of it added;
+    # see the notes above SURE_OVERRULED)
+    if (held == 0 and sure >= SURE_ADDED
+            and steps.centre_rank(learned, size) < steps.centre_rank(target, size)):
+        return learned
+    if held < SURE_PART_SHARE * n_inside:
+        return target
     if held < PART_SHARE * n_inside:
         return learned if sure >= SURE_PART_OVERRULED else target
     if sure >= SURE_ADDED:
