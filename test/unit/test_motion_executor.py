@@ -164,3 +164,30 @@ def test_cartesian_twist_is_capped_and_points_at_the_target(offset, rvec, speed)
     assert np.linalg.norm(tw[:3]) <= speed + 1e-9 and np.linalg.norm(tw[3:]) <= cfg.max_angular + 1e-9
     if np.linalg.norm(offset) > 1e-6:
         assert float(np.dot(rot @ tw[:3], np.array(offset))) > 0  # toward the target
+
+
+def test_a_control_loop_held_up_longer_than_the_stall_time_does_not_fail_its_move():
+    # The move starts, then its next tick comes 2 s later (a decision that took long on a loaded
+    # machine): no twist went out in between, so the arm's standing still is not a stall.
+    pos0 = np.array([0.5, 0.0, 1.0])
+    cmd = move_cmd(CommandKind.CENTRE, pos0 + [0.05, 0, 0], DOWN)
+    ex = MotionExecutor()
+    assert np.any(ex.step(cmd, 0.0, pos0, DOWN).twist)
+    t = 2.0
+    assert np.any(ex.step(cmd, t, pos0, DOWN).twist) and ex.failed_seq == -1
+    # driven again, it gets there
+    pos, rot = integrate(pos0, DOWN, ex.step(cmd, t, pos0, DOWN).twist)
+    while ex.done_seq != cmd.seq and ex.failed_seq != cmd.seq and t < 10.0:
+        t += DT
+        act = ex.step(cmd, t, pos, rot)
+        pos, rot = integrate(pos, rot, act.twist)
+    assert ex.done_seq == cmd.seq
+    # ticking on while the arm does not move still fails, a stall_time after the gap
+    ex = MotionExecutor()
+    ex.step(cmd, 0.0, pos0, DOWN)
+    t = 2.0
+    while ex.failed_seq != cmd.seq and t < 10.0:
+        ex.step(cmd, t, pos0, DOWN)
+        t += DT
+    assert ex.failed_seq == cmd.seq and "no progress" in ex.message
+    assert t - DT == pytest.approx(2.0 + ex.config.stall_time, abs=3 * DT)

@@ -75,7 +75,7 @@ def test_a_missing_camera_pose_holds_the_grasp_until_tf_is_back():
     window, gaps, held_in = 0, 0, set()
     for _ in range(600):
         obs = world.observe()
-        if window == 0 and gaps == 0 and sup.stage == Stage.ORIENT and len(sup._frames) == 14:
+        if window == 0 and gaps == 0 and sup.stage == Stage.ORIENT and len(sup._looked) == 14:
             window = 5
         if window == 0 and gaps == 5 and sup.stage == Stage.SERVO and sup.servo_stage is not None \
                 and sup.servo_stage.error < 0.005:
@@ -124,3 +124,34 @@ def test_servo_steps_on_frames_taken_after_its_last_twist(lag):
     run(world, sup, max_steps=1500)
     assert sup.result.success, sup.result.reason
     assert sup.result.servo_iterations <= 20, sup.result.servo_iterations
+
+
+class CountingDetector(FastOrient):
+    """FastOrient that keeps every frame it is asked to detect in."""
+
+    def __init__(self):
+        super().__init__()
+        self.frames = []
+
+    def detect(self, rgb, search_mask=None):
+        self.frames.append(rgb)
+        return super().detect(rgb, search_mask)
+
+
+def test_orient_detects_each_frame_on_the_tick_it_comes_and_decides_as_estimate_does():
+    # All 15 detections in the tick of the 15th frame took 0.6-1.7 s on a loaded Debian 13
+    # machine, a tick in which nothing else was watched (grasp_robot_interface.test's stall).
+    world = CameraWorld()
+    det = CountingDetector()
+    sup = GraspSupervisor(SupervisorConfig(), det)
+    run_to(world, sup, Stage.ORIENT)
+    per_tick = []
+    while sup.estimate is None and not sup.done:
+        before = len(det.frames)
+        world.execute(sup.update(world.observe()))
+        per_tick.append(len(det.frames) - before)
+    assert sup.estimate is not None and sup.estimate.n_frames == 15
+    assert max(per_tick) == 1 and len(det.frames) == 15
+    reference = FastOrient().estimate(det.frames[-15:], search_mask=sup._search)
+    assert sup.estimate.object_angle == reference.object_angle
+    assert sup.estimate.n_found == reference.n_found == 15

@@ -50,6 +50,10 @@ class MotionConfig:
         insert_stall_time: the final approach that got no closer for this long is blocked (the
             fingers are on the object or the table): it ends there, done, and the gripper closes,
             rather than pushing on (s).
+        tick_gap: ticks further apart than this (s) left the arm without a twist in between
+            (the arm bridge holds one for 0.1 s): the stall clock does not count the gap, so a
+            control loop that was held up (a long decision, a loaded machine) does not fail a
+            move that it was not driving.
         move_timeout: a Cartesian move fails after this long (s).
         wrist_tolerance: a wrist rotation is done within this of its target (rad; above the arm
             bridge's own wrist_tolerance, where it stops turning).
@@ -68,6 +72,7 @@ class MotionConfig:
     insert_stall_time: float = 0.4
     near_tolerance: float = 0.01
     near_rotation: float = math.radians(2.0)
+    tick_gap: float = 0.25
     move_timeout: float = 20.0
     wrist_tolerance: float = 0.015
     wrist_timeout: float = 8.0
@@ -77,9 +82,9 @@ class MotionConfig:
 
     def __post_init__(self):
         for name in ("gain", "max_angular", "position_tolerance", "rotation_tolerance", "stall_time",
-                     "stall_progress", "insert_stall_time", "near_tolerance", "near_rotation", "move_timeout",
-                     "wrist_tolerance",
-                     "wrist_timeout", "gripper_timeout", "open_gap"):
+                     "stall_progress", "insert_stall_time", "near_tolerance", "near_rotation",
+                     "tick_gap", "move_timeout", "wrist_tolerance", "wrist_timeout",
+                     "gripper_timeout", "open_gap"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"MotionConfig.{name} must be a finite number > 0, got {value!r}")
@@ -141,6 +146,7 @@ class MotionExecutor:
         self._t0 = 0.0
         self._best = math.inf
         self._best_t = 0.0
+        self._t_tick: Optional[float] = None   # the running move's last tick
 
     def _finish(self, ok: bool, message: str) -> None:
         if ok:
@@ -210,6 +216,7 @@ class MotionExecutor:
         self._active = cmd
         self._t0 = self._best_t = t
         self._best = math.inf
+        self._t_tick = None
         if cmd.kind in CARTESIAN_KINDS:
             if cmd.position is None or cmd.rotation is None or not np.all(np.isfinite(cmd.position)) \
                     or not np.all(np.isfinite(cmd.rotation)) or not (cmd.speed > 0):
@@ -229,6 +236,9 @@ class MotionExecutor:
         if t - self._t0 > c.move_timeout:
             self._finish(False, f"{a.kind.value}: not there after {c.move_timeout:g} s")
             return
+        if self._t_tick is not None and t - self._t_tick > c.tick_gap:
+            self._best_t += t - self._t_tick  # held up, not blocked: the gap does not count
+        self._t_tick = t
         if position is None or rotation is None:
             # No (fresh) pose: hold still and wait; the stall clock waits too, move_timeout does not.
             self._best_t = t

@@ -229,7 +229,10 @@ class GraspSupervisorNode(GraspInputs):
                 done_seq=executor.done_seq, failed_seq=executor.failed_seq, gripper=executor.gripper,
                 gripper_opening=joints[1] if joints else None)
             cmd = sup.update(obs)
-            act = executor.step(cmd, t, cam_pos, cam_rot, obs.wrist_angle, gripper)
+            # The executor reads the clock and the pose after the decision: a move's stall clock
+            # starts when its first twist goes out, not before a decision that took long.
+            cam_pos, cam_rot = self._camera_pose()
+            act = executor.step(cmd, rospy.get_time(), cam_pos, cam_rot, obs.wrist_angle, gripper)
             self._send(act)
             now = time.monotonic()
             if sup.stage != stage or now - last_feedback > 0.5:

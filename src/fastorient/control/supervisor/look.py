@@ -60,7 +60,7 @@ class LookStages:
         if est is None:
             est = self._collect(obs, self._after_motion(obs, frame, t), cfg.n_frames)
             if est is None:
-                return self._hold(f"frames {len(self._frames)}/{cfg.n_frames}")
+                return self._hold(f"frames {len(self._looked)}/{cfg.n_frames}")
         if obs.camera_position is None or obs.camera_rotation is None:
             self._decided_on = est  # decide once tf gives the pose again (ORIENT's timeout bounds it)
             return self._hold("waiting for the camera pose (tf)")
@@ -157,20 +157,22 @@ class LookStages:
         return frame if frame is not None and stamp >= self._look_after - 1e-9 else None
 
     def _collect(self, obs, frame, n):
-        """Add ``frame`` (if any) to the look in progress; its estimate once ``n`` are in, else None.
+        """Detect in ``frame`` (if any) for the look in progress; the look's estimate once ``n``
+        frames are in, else None.
 
+        Each frame is detected on the tick it comes (``FastOrient.detect``, then
+        ``FastOrient.combine``: what ``estimate`` does), so no tick carries the whole look: on a
+        loaded machine 15 detections at once took 0.6-1.7 s, in which nothing else was watched.
         The search mask is fixed at the look's first frame, so all its frames share it.
         """
         if frame is not None:
-            if not self._frames:
+            if not self._looked:
                 self._search = self._search_mask(obs)
-            self._frames.append(frame)
-        if len(self._frames) < n:
+            self._looked.append(self.detector.detect(frame, self._search))
+        if len(self._looked) < n:
             return None
-        frames, self._frames = self._frames, []
-        if self._search is None:
-            return self.detector.estimate(frames)
-        return self.detector.estimate(frames, search_mask=self._search)
+        detections, self._looked = self._looked, []
+        return self.detector.combine(detections)
 
     @staticmethod
     def _centroid(est):
@@ -229,7 +231,7 @@ class LookStages:
         """The second look from the top-down pre-grasp: correct the wrist by what it sees."""
         est = self._collect(obs, self._after_motion(obs, frame, t), self.config.refine_frames)
         if est is None:
-            return self._hold(f"from above: frames {len(self._frames)}/{self.config.refine_frames}")
+            return self._hold(f"from above: frames {len(self._looked)}/{self.config.refine_frames}")
         self.refined_estimate = est
         if not est.found:  # keep the first look's grasp; SERVO decides whether the target is there
             return self._begin_servo(t)

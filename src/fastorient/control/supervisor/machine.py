@@ -2,7 +2,8 @@
 
 One :class:`GraspSupervisor` runs one grasp from wherever the camera is, on the object in view::
 
-    ORIENT  n_frames (15) new frames with the arm still -> FastOrient.estimate (axial median)
+    ORIENT  n_frames (15) new frames with the arm still, each detected as it comes -> their
+            axial median (FastOrient.combine)
             -> the wrist rotation by the wrist rules (shortest turn; none for round objects);
             nothing in view -> back off along the optical axis once and look again, then refuse;
             a tilted camera carries the grasp axis onto the table plane and takes it from
@@ -115,7 +116,7 @@ class GraspSupervisor(LookStages, GraspStages):
         self._stage_t0 = 0.0
         self._t_last = None
         self._times: dict = {}
-        self._frames: list = []
+        self._looked: list = []          # the detections of the look in progress
         self._last_frame_seq = None
         self._last_fresh_t = None
         self._cancel_reason = None
