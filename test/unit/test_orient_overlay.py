@@ -97,15 +97,21 @@ def test_demo_orient_picture_outlines_the_frame_it_is_drawn_on(tmp_path, monkeyp
     pytest.importorskip("pybullet")
     import fastorient.eval.trial as trial
 
-    looks = []   # (frames, estimate) of every look
-    estimate = FastOrient.estimate
+    looks = []       # the estimate of every look (the supervisor detects frame by frame, then
+    frame_of = {}    # combines); id of a detection -> the frame it was detected in
+    detect, combine = FastOrient.detect, FastOrient.combine
 
-    def recording_estimate(self, frames, search_mask=None):
-        frames = list(frames)
-        est = estimate(self, frames, search_mask=search_mask)
-        looks.append((frames, est))
+    def recording_detect(self, rgb, search_mask=None):
+        det = detect(self, rgb, search_mask)
+        frame_of[id(det)] = rgb
+        return det
+
+    def recording_combine(self, detections):
+        est = combine(self, detections)
+        looks.append(est)
         return est
-    monkeypatch.setattr(FastOrient, "estimate", recording_estimate)
+    monkeypatch.setattr(FastOrient, "detect", recording_detect)
+    monkeypatch.setattr(FastOrient, "combine", recording_combine)
     drawn = []
 
     def recording_overlay(rgb, detection):
@@ -116,15 +122,15 @@ def test_demo_orient_picture_outlines_the_frame_it_is_drawn_on(tmp_path, monkeyp
     r = trial.run_trial("banana", "beige", "top", seed=0, out_dir=tmp_path)
     assert r.n_found == 15
     assert len(looks) >= 2, "the scene should make ORIENT look twice (the case of the issue)"
-    orient_det = looks[-1][1].detections[-1]
+    orient_det = looks[-1].detections[-1]
     rgb = next(rgb for rgb, det in drawn if det is orient_det)
     # the frame the picture is drawn on is the one that detection came from ...
-    assert np.array_equal(rgb, looks[-1][0][-1])
+    assert np.array_equal(rgb, frame_of[id(orient_det)])
     # ... and the written picture's outline lies on that frame's own target edge
     picture = cv2.cvtColor(cv2.imread(str(tmp_path / "wrist_1_orient.png")), cv2.COLOR_BGR2RGB)
     assert outline_share_on_edge(picture, orient_det.mask) > 0.9
-    for frames, est in looks:   # wherever the picture's frame came from, it is its own detection
-        for frame, det in zip(frames, est.detections):
-            if np.array_equal(frame, rgb):
+    for est in looks:   # wherever the picture's frame came from, it is its own detection
+        for det in est.detections:
+            if np.array_equal(frame_of[id(det)], rgb):
                 assert outline_share_on_edge(picture, det.mask) > 0.9
     assert math.isfinite(r.estimated_object_angle_deg)
