@@ -194,6 +194,17 @@ def test_paper_mode_and_the_switch_leave_the_learned_cue_out(monkeypatch):
     assert _asked(monkeypatch, FastOrient(Params(mode="paper")), rgb)[1] == 0
 
 
+def test_warm_up_runs_the_learned_cue_once_in_improved_mode_only(monkeypatch):
+    maps = []
+    real = pixels.object_values
+    monkeypatch.setattr(pixels, "object_values", lambda *a, **k: maps.append(real(*a, **k)))
+    COLOUR_CUES.warm_up()
+    FastOrient(Params(mode="paper")).warm_up()
+    assert maps == []
+    IMPROVED.warm_up()
+    assert len(maps) == 1 and maps[0].shape == (48, 64) and np.all(np.isfinite(maps[0]))
+
+
 @pytest.mark.parametrize("seed", [3, 4])
 def test_a_white_bar_found_by_its_ridge_is_found_whole_by_the_learned_cue(monkeypatch, seed):
     # white on white: the colour cue finds the bright ridge; with the flood and the outline

@@ -96,6 +96,7 @@ class FastOrientNode:
         lib_values = {k: rospy.get_param("~" + k) for k in field_names() if rospy.has_param("~" + k)}
         self.params = params_from(lib_values)  # ValueError names a bad parameter
         self.fo = FastOrient(self.params)
+        self.fo.warm_up()
         rospy.loginfo("fastorient_node: %s", self._describe())
         startup = read_params(STARTUP_PARAMS, rospy.get_param, "fastorient_node", rospy.loginfo)
         self.buff_size, self.stats_period = startup["buff_size"], startup["statistics_period"]

@@ -101,6 +101,7 @@ class GraspSupervisorNode(GraspInputs):
         lib_values = {k: rospy.get_param("~" + k) for k in field_names() if rospy.has_param("~" + k)}
         self.params = params_from(lib_values)
         self.detector = FastOrient(self.params)
+        self.detector.warm_up()
         rospy.loginfo("grasp_supervisor: SupervisorConfig(%s)", supervisor_params.describe(self.config))
         rospy.loginfo("grasp_supervisor: %r", self.motion_config)
         rospy.loginfo("grasp_supervisor: FastOrient %r", self.params)

@@ -70,6 +70,7 @@ class ServoNode:
         self.servo_config = ServoConfig(**{f.name: cfg[f.name] for f in dataclasses.fields(ServoConfig)})
         lib_values = {k: rospy.get_param("~" + k) for k in field_names() if rospy.has_param("~" + k)}
         self.detector = FastOrient(params_from(lib_values))
+        self.detector.warm_up()
 
         self._lock = threading.Lock()
         self._intrinsics = None

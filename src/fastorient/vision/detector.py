@@ -37,7 +37,7 @@ from typing import Iterable, List, Optional, Tuple
 import cv2
 import numpy as np
 
-from fastorient.vision import steps
+from fastorient.vision import pixels, steps
 from fastorient.vision.evidence import check_frame_size, stands_out
 from fastorient.vision.target import improved_target
 from fastorient.vision.axial import axial_median, axial_spread, plain_median, plain_spread
@@ -143,6 +143,14 @@ class FastOrient:
         if not isinstance(params, Params):
             raise ValueError(f"expected fastorient.Params or None, got {type(params).__name__}")
         self.params = params
+
+    def warm_up(self) -> None:
+        """Pay at start-up what a process's first detections would: in improved mode with the
+        learned cue, its model and OpenCV's Lab tables (:func:`fastorient.vision.pixels.warm_up`,
+        about 160 ms here, else paid by the first frame that asks the cue). The nodes call it;
+        :meth:`detect` works without it."""
+        if not self.params.paper and self.params.learned_cue:
+            pixels.warm_up(self.params.border_fraction)
 
     # ------------------------------------------------------------------ one frame
     def segment(self, rgb: np.ndarray) -> Tuple[np.ndarray, float]:
