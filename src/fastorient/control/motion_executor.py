@@ -51,9 +51,9 @@ class MotionConfig:
             fingers are on the object or the table): it ends there, done, and the gripper closes,
             rather than pushing on (s).
         tick_gap: ticks further apart than this (s) left the arm without a twist in between
-            (the arm bridge holds one for 0.1 s): the stall clock does not count the gap, so a
-            control loop that was held up (a long decision, a loaded machine) does not fail a
-            move that it was not driving.
+            (the arm bridge holds one only for its twist_timeout): the stall clock does not
+            count the gap, so a control loop that was held up (a long decision, a loaded
+            machine) does not fail a move that it was not driving.
         move_timeout: a Cartesian move fails after this long (s).
         wrist_tolerance: a wrist rotation is done within this of its target (rad; above the arm
             bridge's own wrist_tolerance, where it stops turning).

@@ -259,7 +259,7 @@ def default_model() -> Optional[PixelEnsemble]:
 def warm_up(border_fraction: float) -> None:
     """Pay once, ahead of the first frame that asks the cue, what that frame pays in a new
     process: the model's loading and OpenCV's tables of its 8-bit RGB -> Lab conversion, built
-    on their first use (about 160 ms here, against 10-20 ms for the cue's later frames). The
+    on their first use (about 160 ms here, against 7-20 ms for the cue's later frames). The
     cue runs once on a small frame of fixed noise."""
     frame = np.random.default_rng(0).integers(0, 256, (48, 64, 3), dtype=np.uint8)
     object_values(frame, border_fraction)
