@@ -191,3 +191,27 @@ def test_a_control_loop_held_up_longer_than_the_stall_time_does_not_fail_its_mov
         t += DT
     assert ex.failed_seq == cmd.seq and "no progress" in ex.message
     assert t - DT == pytest.approx(2.0 + ex.config.stall_time, abs=3 * DT)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(0.005, 3.0), min_size=400, max_size=400))
+def test_a_move_driven_on_any_tick_schedule_gets_there_and_never_stalls(gaps):
+    """Ticks at any intervals: a tick that comes within ``tick_gap`` of the last drives the arm
+    for the time between (at most the bridge's 0.1 s hold); one that comes later was held up
+    (a long decision on a loaded machine) and the arm stood still in between, as in the Debian 13
+    failure of grasp_robot_interface.test. The move never fails for want of progress: it is
+    done, or (held up so often that the arm hardly moves) out of its move_timeout."""
+    pos = np.array([0.5, 0.0, 1.0])
+    rot = DOWN
+    cmd = move_cmd(CommandKind.CENTRE, pos + [0.06, -0.03, 0.02], DOWN)
+    ex = MotionExecutor()
+    t = 0.0
+    for gap in gaps:
+        act = ex.step(cmd, t, pos, rot)
+        if ex.done_seq == cmd.seq or ex.failed_seq == cmd.seq:
+            break
+        if gap <= MotionConfig().tick_gap:   # (the default: the world's, not the executor's)
+            pos, rot = integrate(pos, rot, act.twist, dt=min(gap, 0.1))
+        t += gap
+    assert "no progress" not in ex.message
+    assert ex.done_seq == cmd.seq or (ex.failed_seq == cmd.seq and "not there after" in ex.message)
