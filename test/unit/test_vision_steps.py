@@ -4,6 +4,7 @@ import math
 import cv2
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 from scipy import ndimage
 from skimage.filters import threshold_otsu
 from skimage.measure import label, regionprops
@@ -257,3 +258,15 @@ def test_background_model_fits_two_surfaces():
     fg = steps.foreground_mask(img, models) > 0
     assert fg[100:140, 120:200].mean() > 0.99
     assert fg[:90].mean() < 0.01 and fg[150:].mean() < 0.01
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(1, 400), st.integers(1, 3), st.sampled_from([np.float32, np.float64]),
+       st.integers(0, 2 ** 31 - 1))
+def test_column_median_is_numpys_median(n, c, dtype, seed):
+    """background.column_median (the k-means start and the split's chromaticity) gives
+    np.median(axis=0) exactly, for odd and even counts, ties and repeated values included."""
+    from fastorient.vision.background import column_median
+    rng = np.random.default_rng(seed)
+    a = rng.integers(0, 6, (n, c)).astype(dtype) * rng.choice([1.0, 0.37])
+    assert np.array_equal(column_median(a), np.median(a, axis=0))

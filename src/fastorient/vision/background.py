@@ -61,22 +61,32 @@ def border_samples(rgb: np.ndarray, fraction: float, max_samples: int = 300) -> 
     return rgb.reshape(-1, 3)[index[::stride]].astype(np.float32)
 
 
+def column_median(a: np.ndarray) -> np.ndarray:
+    """``np.median(a, axis=0)`` of an NxC array, the same values; for an odd N one partition
+    (a quarter of numpy's time on the border's 301 samples)."""
+    n = len(a)
+    if n % 2 == 0:
+        return np.median(a, axis=0)
+    return np.partition(a, n // 2, axis=0)[n // 2]
+
+
 def _kmeans(samples: np.ndarray, k: int, iterations: int = 10) -> Tuple[np.ndarray, np.ndarray]:
     """Deterministic k-means on Nx3 float32 samples: farthest-point start, then ``cv2.kmeans``.
 
     Starting from given labels (``KMEANS_USE_INITIAL_LABELS``) keeps OpenCV's k-means free of its
     random initialisation, so a frame always gives the same background model.
     """
-    centres = [np.median(samples, axis=0)]
-    d = ((samples - centres[0]) ** 2).sum(axis=1)
+    centres = [column_median(samples)]
+    dists = [((samples - centres[0]) ** 2).sum(axis=1)]   # each sample's to each centre
+    d = dists[0]
     for _ in range(1, min(k, len(samples))):
         centres.append(samples[int(np.argmax(d))])
-        d = np.minimum(d, ((samples - centres[-1]) ** 2).sum(axis=1))
+        dists.append(((samples - centres[-1]) ** 2).sum(axis=1))
+        d = np.minimum(d, dists[-1])
     centres = np.asarray(centres, np.float32)
     if len(centres) == 1:
         return centres, np.zeros(len(samples), np.int32)
-    labels = np.argmin(((samples[:, None, :] - centres[None]) ** 2).sum(axis=2), axis=1)
-    labels = labels.astype(np.int32).reshape(-1, 1)
+    labels = np.argmin(np.stack(dists), axis=0).astype(np.int32).reshape(-1, 1)
     criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, iterations, 0.5)
     _, labels, centres = cv2.kmeans(samples, len(centres), labels, criteria, 1,
                                     cv2.KMEANS_USE_INITIAL_LABELS)
@@ -104,7 +114,9 @@ def _fit_model(members: np.ndarray, share: float, params: Params) -> BackgroundM
     colour = np.array(cv2.mean(np.ascontiguousarray(members).reshape(-1, 1, 3))[:3])
     frame = _frame(colour)
     coords = members @ frame.T.astype(np.float32)
-    np.abs(coords[:, 1:], out=coords[:, 1:])
+    # the chroma coordinates' sizes; the brightness (along the mean colour, all of whose
+    # components are >= 0, as the pixels' are) is never negative, so one abs of the whole
+    np.abs(coords, out=coords)
     n = len(coords)
     k_lo = int((100 - params.border_percentile) / 100 * (n - 1))
     k_hi = int(params.border_percentile / 100 * (n - 1))

@@ -22,6 +22,7 @@ import numpy as np
 
 from fastorient.vision import steps
 from fastorient.vision.axial import axial_difference
+from fastorient.vision.background import column_median
 from fastorient.vision.cut import cut_touching
 from fastorient.vision.kernels import ellipse
 from fastorient.vision.thin import MIN_SOLIDITY_TO_SPLIT, in_line, thin_part, whole_region
@@ -54,7 +55,7 @@ def _chromaticity(pixels: np.ndarray) -> np.ndarray:
 def _two_colours(pixels: np.ndarray) -> Optional[np.ndarray]:
     """The two chromaticity centres (2x2) of ``pixels`` when they are two clear colours."""
     chroma = _chromaticity(pixels).astype(np.float32)
-    start = np.median(chroma, axis=0)
+    start = column_median(chroma)
     far = chroma[int(np.argmax(((chroma - start) ** 2).sum(axis=1)))]
     near = chroma[int(np.argmax(((chroma - far) ** 2).sum(axis=1)))]
     labels = (((chroma - near) ** 2).sum(axis=1) > ((chroma - far) ** 2).sum(axis=1))
@@ -185,7 +186,7 @@ def _split_by_colour(work, target, min_area, open_kernel
     # one colour (the usual case): fewer than MIN_PART_SHARE of the pixels lie farther than
     # half the distance two colours would have from the median chromaticity
     chroma = _chromaticity(pixels)
-    far = ((chroma - np.median(chroma, axis=0)) ** 2).sum(axis=1) > (MIN_CHROMA_DISTANCE / 2) ** 2
+    far = ((chroma - column_median(chroma)) ** 2).sum(axis=1) > (MIN_CHROMA_DISTANCE / 2) ** 2
     if np.count_nonzero(far) < MIN_PART_SHARE * len(chroma):
         return None
     centres = _two_colours(pixels)
