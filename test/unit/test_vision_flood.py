@@ -204,3 +204,16 @@ def test_a_gray_image_has_no_chroma_edge(seed, smooth):
     grad, threshold = flood.chroma_gradient(np.dstack([gray] * 3), 0.05)
     assert grad.shape == gray.shape and not grad.any()
     assert threshold == foreground.EDGE_MIN
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2 ** 31 - 1), h=st.integers(8, 70), w=st.integers(8, 90))
+def test_the_chroma_gradient_is_that_of_the_two_opponent_channels(seed, h, w):
+    """chroma_gradient, whose transform has a third channel of zeros for speed, gives the larger
+    3x3 morphological gradient of R - G + 128 and B - G + 128 (saturated), each channel alone."""
+    rgb = np.random.default_rng(seed).integers(0, 256, (h, w, 3), dtype=np.uint8)
+    r, g, b = (c.astype(np.int16) for c in cv2.split(cv2.blur(rgb, (3, 3))))
+    kernel = np.ones((3, 3), np.uint8)
+    expected = np.maximum(*(cv2.morphologyEx(np.clip(c - g + 128, 0, 255).astype(np.uint8),
+                                             cv2.MORPH_GRADIENT, kernel) for c in (r, b)))
+    assert np.array_equal(foreground.chroma_gradient(rgb, 0.05)[0], expected)

@@ -264,8 +264,10 @@ def edge_gradient(rgb: np.ndarray, border_fraction: float, smooth: bool = True) 
     return grad, _border_threshold(grad, border_fraction)
 
 
-#: The colour-opponent channels R - G and B - G of an RGB image, offset to mid-gray.
-_OPPONENT = np.array([[1, -1, 0, 128], [0, -1, 1, 128]], np.float32)
+#: The colour-opponent channels R - G and B - G of an RGB image, offset to mid-gray, and a third
+#: channel of zeros: OpenCV's transform into three channels is ten times faster than into two
+#: (the same integers: the coefficients are whole numbers).
+_OPPONENT = np.array([[1, -1, 0, 128], [0, -1, 1, 128], [0, 0, 0, 0]], np.float32)
 
 
 def chroma_gradient(rgb: np.ndarray, border_fraction: float) -> Tuple[np.ndarray, float]:
@@ -277,7 +279,7 @@ def chroma_gradient(rgb: np.ndarray, border_fraction: float) -> Tuple[np.ndarray
     edge here; shading and highlights of a gray, white or black object are not.
     """
     opponent = cv2.transform(cv2.blur(rgb, (3, 3)), _OPPONENT)
-    rg, bg = cv2.split(cv2.morphologyEx(opponent, cv2.MORPH_GRADIENT, SQUARE))
+    rg, bg, _ = cv2.split(cv2.morphologyEx(opponent, cv2.MORPH_GRADIENT, SQUARE))
     grad = cv2.max(rg, bg)
     return grad, _border_threshold(grad, border_fraction)
 
