@@ -195,7 +195,7 @@ def test_a_control_loop_held_up_longer_than_the_stall_time_does_not_fail_its_mov
 
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.floats(0.005, 3.0), min_size=400, max_size=400))
-def test_a_move_driven_on_any_tick_schedule_gets_there_and_never_stalls(gaps):
+def test_a_move_on_any_tick_schedule_never_fails_for_want_of_progress(gaps):
     """Ticks at any intervals: a tick that comes within ``tick_gap`` of the last drives the arm
     for the time between (at most the bridge's 0.1 s hold); one that comes later was held up
     (a long decision on a loaded machine) and the arm stood still in between, as in the Debian 13

@@ -12,6 +12,7 @@ from skimage.morphology import remove_small_objects
 
 from fastorient import Params
 from fastorient.vision import steps
+from fastorient.vision.background import column_median
 from fastorient.vision.axial import axial_difference, wrap_axial
 
 D = math.radians
@@ -266,7 +267,6 @@ def test_background_model_fits_two_surfaces():
 def test_column_median_is_numpys_median(n, c, dtype, seed):
     """background.column_median (the k-means start and the split's chromaticity) gives
     np.median(axis=0) exactly, for odd and even counts, ties and repeated values included."""
-    from fastorient.vision.background import column_median
     rng = np.random.default_rng(seed)
     a = rng.integers(0, 6, (n, c)).astype(dtype) * rng.choice([1.0, 0.37])
     assert np.array_equal(column_median(a), np.median(a, axis=0))

@@ -114,8 +114,8 @@ def _fit_model(members: np.ndarray, share: float, params: Params) -> BackgroundM
     colour = np.array(cv2.mean(np.ascontiguousarray(members).reshape(-1, 1, 3))[:3])
     frame = _frame(colour)
     coords = members @ frame.T.astype(np.float32)
-    # the chroma coordinates' sizes; the brightness (along the mean colour, all of whose
-    # components are >= 0, as the pixels' are) is never negative, so one abs of the whole
+    # the chroma coordinates' sizes (the band is symmetric); the brightness, along the mean
+    # colour (whose components are >= 0, as the pixels' are), is never negative and stays as is
     np.abs(coords, out=coords)
     n = len(coords)
     k_lo = int((100 - params.border_percentile) / 100 * (n - 1))
