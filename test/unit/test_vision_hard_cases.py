@@ -94,20 +94,17 @@ def test_a_target_crossing_the_border_is_found(seed):
     assert det.mask[masks[0]].sum() >= 0.9 * det.mask.sum()
 
 
-@pytest.mark.parametrize("cover, found", [(0.7, True), (0.8, True), (0.94, False), (0.96, False)])
-def test_an_object_that_leaves_only_strips_of_table_is_not_taken_for_the_target(cover, found):
-    """An object of one colour between two strips of a dark table: found with its area up to
-    target.LARGE_AREA_FRACTION of the view; beyond it there is too little table to tell it from
-    (on gravel such a region was the stones left where one of their colours was): not found."""
+@pytest.mark.parametrize("cover", [0.7, 0.8, 0.94, 0.96])
+def test_an_object_between_two_strips_of_table_is_found_with_its_area(cover):
+    """An object of one colour between two strips of a dark table, up to 96% of the view (under
+    target.LARGE_AREA_FRACTION): its colour reaches the border, yet it is the target."""
     rng = np.random.default_rng(3)
     rgb = np.full((480, 640, 3), (170, 160, 150), np.float64)
     strip = int(round((1 - cover) * 640 / 2))
     rgb[:, :strip] = rgb[:, 640 - strip:] = (70, 64, 58)
     rgb = np.clip(rgb + rng.normal(0, 3, rgb.shape), 0, 255).astype(np.uint8)
     det = IMPROVED.detect(rgb)
-    assert det.found == found
-    if found:
-        assert det.area / (480 * 640) == pytest.approx(cover, abs=0.01)
+    assert det.found and det.area / (480 * 640) == pytest.approx(cover, abs=0.01)
 
 
 def test_a_flat_mat_under_an_empty_centre_is_table():

@@ -232,10 +232,11 @@ def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.nda
 
 
 #: A target that reaches the border (its colour left out of the background) may cover up to
-#: this fraction of the frame; one that covers all of it cannot be told from the table. (At
-#: 0.97, the stones of gravel tables came out as a "target" of 0.95-0.97 of the frame, left
-#: where one of their colours was; the right detections of the tuning pool reach 0.88.)
-LARGE_AREA_FRACTION = 0.92
+#: this fraction of the frame; one that covers all of it cannot be told from the table. (0.92
+#: was tried: on gravel it turns a "target" of the stones into none, but the learned cue's
+#: regions are bounded by it too, and the servo's final approach in teleop_user_model.test on
+#: Debian 13 then took 20 s instead of 12.)
+LARGE_AREA_FRACTION = 0.97
 
 #: A target whose centroid is within this fraction of the frame width of the centre is "near".
 NEAR_CENTRE = 0.1
