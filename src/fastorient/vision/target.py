@@ -235,7 +235,7 @@ def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.nda
 #: this fraction of the frame; one that covers all of it cannot be told from the table. (0.92
 #: was tried: on gravel it turns a "target" of the stones into none, but the learned cue's
 #: regions are bounded by it too, and the servo's final approach in teleop_user_model.test on
-#: Debian 13 then rode its 20 s timeout in 5 runs of 5.)
+#: Debian 13 then rode its 20 s timeout in 5 runs of 5; without it that stage takes 5-20 s.)
 LARGE_AREA_FRACTION = 0.97
 
 #: A target whose centroid is within this fraction of the frame width of the centre is "near".
