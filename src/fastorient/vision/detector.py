@@ -146,9 +146,8 @@ class FastOrient:
 
     def warm_up(self) -> None:
         """Pay at start-up what a process's first detections would: in improved mode with the
-        learned cue, its model and OpenCV's Lab tables (:func:`fastorient.vision.pixels.warm_up`,
-        about 160 ms here, else paid by the first frame that asks the cue). The nodes call it;
-        :meth:`detect` works without it."""
+        learned cue, :func:`fastorient.vision.pixels.warm_up` (else paid by the first frame that
+        asks the cue). The nodes call it; :meth:`detect` works without it."""
         if not self.params.paper and self.params.learned_cue:
             pixels.warm_up(self.params.border_fraction)
 
