@@ -6,6 +6,7 @@
 #   make bench-teleop   a scripted user, automatic wrist control on vs off (50 seeded scenes)
 #   make bench-gaze   gaze teleoperation: 50 seeded scenes of 2-3 objects, the simulated user looks at one
 #   make pixel-model   train the learned cue's pixel model on the tuning pool (src/fastorient/vision/pixel_model.npz)
+#   make target-net   train the learned target's network on the tuning pool (src/fastorient/vision/target_net.onnx; needs pip install -e .[train])
 #   make fuzz    10,000 malformed and adversarial images through a running fastorient_node
 #   make check-install   a new catkin workspace with /usr/bin/python3, its install space run
 #   make check-multi-machine   the two-computer recipe on two loopback addresses
@@ -46,7 +47,7 @@ CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/* srv/* acti
 # devel space cannot answer for the system).
 SYSTEM_CONTROL_MSGS = $(shell env -i $(SYSPY) -c 'import control_msgs.msg' >/dev/null 2>&1 && echo yes)
 
-.PHONY: help setup apt venv build demo test check-install check-multi-machine test-unit test-ros bench bench-ros bench-teleop bench-gaze evaluate holdout pixel-model pictures fuzz clean
+.PHONY: help setup apt venv build demo test check-install check-multi-machine test-unit test-ros bench bench-ros bench-teleop bench-gaze evaluate holdout pixel-model target-net pictures fuzz clean
 
 help:
 	@sed -n 's/^#   //p' $(lastword $(MAKEFILE_LIST))
@@ -136,6 +137,9 @@ holdout: setup
 # generated scenes; about 10 minutes on 2 cores. The held-out pool is never read.
 pixel-model: setup
 	$(IN_ROS) python bench/train_pixel_model.py --cache $(OUT)/pixel_training --workers 2
+
+target-net: setup
+	$(IN_ROS) python bench/train_target_net.py --cache $(OUT)/net_training --workers 2
 
 pictures: setup
 	$(IN_ROS) python -m fastorient.cli.pictures --out docs/images

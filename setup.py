@@ -12,7 +12,7 @@ setup(
     description="FastOrient: lightweight computer vision for wrist control in assistive grasping",
     packages=find_packages("src"),
     package_dir={"": "src"},
-    package_data={"fastorient": ["py.typed", "vision/pixel_model.npz"]},
+    package_data={"fastorient": ["py.typed", "vision/pixel_model.npz", "vision/target_net.onnx"]},
     python_requires=">=3.11",
     # The library (fastorient.FastOrient, fastorient-image) needs only these; the simulator, the
     # gamepad and the eye tracker are extras. catkin_python_setup() ignores them (package.xml
@@ -24,6 +24,8 @@ setup(
         "gaze": ["pyzmq>=25", "msgpack>=1.0"],
         "eval": ["matplotlib>=3.7", "tqdm>=4.60"],
         "ray": ["ray>=2.9"],
+        # make target-net only (the detector runs the network with OpenCV's dnn module)
+        "train": ["torch>=2.1", "onnx>=1.14"],
     },
     entry_points={
         "console_scripts": [

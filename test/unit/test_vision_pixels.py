@@ -16,7 +16,8 @@ from fastorient.vision.synthetic import ObjectSpec, make_background, random_scen
 
 from test_vision_flood import white_bar
 
-IMPROVED = FastOrient()
+# the per-pixel cue's rules (the network's are in test_vision_target_net)
+IMPROVED = FastOrient(Params(learned_target=False))
 COLOUR_CUES = FastOrient(Params(learned_cue=False))
 
 

@@ -7,6 +7,9 @@ import pytest
 from fastorient import Params
 from fastorient.vision import target
 
+#: the per-pixel cue's rules (the network's are in test_vision_target_net)
+PIXEL_RULES = Params(learned_target=False)
+
 
 def _trimmed_case(monkeypatch, added_decision):
     """A box O at the centre of a plain table; the colour target T is its left end A and a strip
@@ -36,7 +39,7 @@ def test_a_colour_target_that_took_in_table_is_replaced_only_when_the_cue_is_sur
     assert target.SURE_ADDED < 0.6 < target.SURE_PART_OVERRULED < 0.75
     monkeypatch.setattr(target, "sharp_new_outline", lambda *a: True)
     work, colour_target = _trimmed_case(monkeypatch, added)
-    out = target.second_opinion(Params(), work, work, 1.0, None, colour_target)
+    out = target.second_opinion(PIXEL_RULES, work, work, 1.0, None, colour_target)
     x, y, w, h = out.bbox
     assert (x, x + w) == ((70, 170) if taken else (55, 115))
     assert out is not colour_target if taken else out is colour_target
@@ -73,7 +76,7 @@ def test_an_object_nearer_the_centre_than_clutter_at_the_border_is_taken(
     work, colour_target = _clutter_case(monkeypatch, colour_x, decision)
     size = (work.shape[1], work.shape[0])
     assert target.cut_by_border(colour_target, size) == (colour_x == 0)
-    out = target.second_opinion(Params(), work, work, 1.0, None, colour_target)
+    out = target.second_opinion(PIXEL_RULES, work, work, 1.0, None, colour_target)
     assert not target.at_centre(out, size)
     x, y, w, h = out.bbox
     assert (x, y) == ((125, 90) if taken else (colour_x, 20))
@@ -107,7 +110,7 @@ def test_a_larger_object_that_the_cue_found_nearer_the_centre_replaces_a_mark_be
     assert 0.3 < target.SURE_ADDED <= 0.6 < target.SURE_OVERRULED
     work, mark, size = _beside_case(monkeypatch, (58, 68), (76, 106), decision)
     assert target.near_centre(mark, size) and not target.steps.covers_centre(mark, size)
-    out = target.second_opinion(Params(), work, work, 1.0, None, mark)
+    out = target.second_opinion(PIXEL_RULES, work, work, 1.0, None, mark)
     if taken:
         assert target.steps.covers_centre(out, size) and out.bbox[1] >= 74
     else:
@@ -117,4 +120,4 @@ def test_a_larger_object_that_the_cue_found_nearer_the_centre_replaces_a_mark_be
 def test_a_colour_target_over_the_centre_is_kept_beside_a_larger_object_of_the_cue(monkeypatch):
     work, over, size = _beside_case(monkeypatch, (72, 86), (96, 126))
     assert target.steps.covers_centre(over, size)
-    assert target.second_opinion(Params(), work, work, 1.0, None, over) is over
+    assert target.second_opinion(PIXEL_RULES, work, work, 1.0, None, over) is over

@@ -37,7 +37,7 @@ from typing import Iterable, List, Optional, Tuple
 import cv2
 import numpy as np
 
-from fastorient.vision import pixels, steps
+from fastorient.vision import pixels, steps, target_net
 from fastorient.vision.evidence import check_frame_size, stands_out
 from fastorient.vision.target import improved_target
 from fastorient.vision.axial import axial_median, axial_spread, plain_median, plain_spread
@@ -146,10 +146,13 @@ class FastOrient:
 
     def warm_up(self) -> None:
         """Pay at start-up what a process's first detections would: in improved mode with the
-        learned cue, :func:`fastorient.vision.pixels.warm_up` (else paid by the first frame that
-        asks the cue). The nodes call it; :meth:`detect` works without it."""
+        learned cue, :func:`fastorient.vision.pixels.warm_up` and (with the learned target)
+        :func:`fastorient.vision.target_net.warm_up` (else paid by the first frame that asks
+        the cue). The nodes call it; :meth:`detect` works without it."""
         if not self.params.paper and self.params.learned_cue:
             pixels.warm_up(self.params.border_fraction)
+            if self.params.learned_target:
+                target_net.warm_up(self.params.border_fraction)
 
     # ------------------------------------------------------------------ one frame
     def segment(self, rgb: np.ndarray) -> Tuple[np.ndarray, float]:

@@ -70,6 +70,8 @@ class Params:
         border_margin: factor applied to that percentile.
         learned_cue: ask the learned cue (:mod:`fastorient.vision.pixels`) when the colour
             cues' target does not cover the centre or is not outlined by an edge (improved mode).
+        learned_target: the learned cue is the network of :mod:`fastorient.vision.target_net`
+            (false: the per-pixel model's rules, :func:`fastorient.vision.target.second_opinion`).
     """
 
     mode: str = "improved"
@@ -100,6 +102,7 @@ class Params:
     border_percentile: float = 98.0
     border_margin: float = 1.3
     learned_cue: bool = True
+    learned_target: bool = True
 
     def __post_init__(self) -> None:
         def bad(name: str, why: str) -> ValueError:
@@ -155,6 +158,8 @@ class Params:
             raise bad("border_margin", "expected a number >= 1")
         if not isinstance(self.learned_cue, bool):
             raise bad("learned_cue", "expected true or false")
+        if not isinstance(self.learned_target, bool):
+            raise bad("learned_target", "expected true or false")
 
     @property
     def paper(self) -> bool:

@@ -22,9 +22,11 @@ from fastorient.vision.flood import flood, outline_on_edge, sharp_new_outline
 from fastorient.vision.foreground import drop_target_colours, edge_gradient, edge_mask
 from fastorient.vision.outline import adds_cast_shadow, complete_by_outline
 from fastorient.vision.join import join_in_line
+from fastorient.vision.kernels import ellipse
 from fastorient.vision.params import Params
 from fastorient.vision.parts import one_axis, split_touching
 from fastorient.vision.pixels import object_mask, object_values
+from fastorient.vision.target_net import target_maps
 
 
 def contour_in(region: steps.Region, search: np.ndarray) -> bool:
@@ -153,9 +155,15 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     when the colour cues found no target, or one that neither covers nor is near the image
     centre, or is cut by the image border (:func:`cut_by_border`), or whose outline is not on
     an edge (:func:`~fastorient.vision.flood.outline_on_edge`);
-    ``p.learned_cue`` False: ``target``."""
+    ``p.learned_cue`` False: ``target``. With ``p.learned_target`` (the default), a colour
+    target and the network of :mod:`fastorient.vision.target_net`, the network decides instead
+    (:func:`network_target`); these rules are the per-pixel cue's, without it."""
     if not p.learned_cue:
         return target
+    if p.learned_target and target is not None:
+        maps = target_maps(work, p.border_fraction)
+        if maps is not None:
+            return network_target(p, rgb, work, scale, search, target, maps)
     h, w = work.shape[:2]
     size = (w, h)
     min_area = p.pixels(p.min_area_fraction, h * w)
@@ -203,6 +211,51 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
         return target
     grad = edge_gradient(work, p.border_fraction)[0]
     return learned if sharp_new_outline(grad, learned, target, p.border_fraction) else target
+
+
+#: The network's target replaces the colour cues' unless it is the same object: at least
+#: KEEP_SHARE of the colour target is target to the network, and what the network's adds
+#: beyond the colour target grown by KEEP_MARGIN pixels (the network's outline is drawn at
+#: 160x120, a thin tool's comes out wider) is at most KEEP_GROWTH - 1 of its area. The colour
+#: cues' outline, drawn at the working scale, is then kept.
+KEEP_SHARE = 0.7
+KEEP_GROWTH = 1.3
+KEEP_MARGIN = 2
+
+
+def network_target(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
+                   search: Optional[np.ndarray], target: steps.Region,
+                   maps: np.ndarray) -> steps.Region:
+    """The learned target's answer for a doubtful colour ``target``, from the network's maps
+    (``maps[0]`` > 0: target, at the working scale): the region of its target map nearest
+    the image centre that stands out (:func:`nearest_standing_out`, as the cues' regions
+    must), unless it is ``target`` again (:data:`KEEP_SHARE`); ``target`` when the network
+    finds none. Not asked when the colour cues found no target: on an empty desk whose mat
+    reaches the border the network takes the mat for a target, which the colour cues know
+    for table (``test_an_empty_desk_is_not_put_to_the_network``)."""
+    h, w = work.shape[:2]
+    mask = cv2.compare(maps[0], 0.0, cv2.CMP_GT)
+    found = steps.contour_regions(mask, p.pixels(p.min_area_fraction, h * w),
+                                  p.pixels(LARGE_AREA_FRACTION, h * w))
+    if search is not None:
+        found = [r for r in found if contour_in(r, search)]
+    learned = nearest_standing_out(work, found, (w, h), rgb, scale)
+    if learned is None:
+        return target
+    colour = np.zeros((h, w), np.uint8)
+    cv2.drawContours(colour, [target.contour], -1, 255, thickness=cv2.FILLED)
+    drawn = np.zeros((h, w), np.uint8)
+    cv2.drawContours(drawn, [learned.contour], -1, 255, thickness=cv2.FILLED)
+    n_colour = max(1, cv2.countNonZero(colour))
+    held = cv2.countNonZero(cv2.bitwise_and(mask, colour))
+    grown = cv2.dilate(colour, _KEEP_DISC)
+    added = cv2.countNonZero(cv2.bitwise_and(drawn, cv2.bitwise_not(grown)))
+    if held >= KEEP_SHARE * n_colour and added <= (KEEP_GROWTH - 1.0) * n_colour:
+        return target
+    return learned
+
+
+_KEEP_DISC = ellipse(2 * KEEP_MARGIN + 1)
 
 
 def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.ndarray,

@@ -113,35 +113,44 @@ def training_set(cases: Iterable, border_fraction: float, seed: int = 0):
     return np.concatenate(xs), np.concatenate(ys)
 
 
-def synthetic_set(border_fraction: float, n_scenes: int = SYNTHETIC_SCENES,
-                  n_empty: int = EMPTY_PER_BACKGROUND, seed: int = 0,
-                  n_gray: int = GRAY_PER_BACKGROUND):
-    """``(X, y)`` of generated scenes and empty tables (see the module's docstring)."""
+def synthetic_frames(n_scenes: int = SYNTHETIC_SCENES, n_empty: int = EMPTY_PER_BACKGROUND,
+                     n_gray: int = GRAY_PER_BACKGROUND):
+    """The generated frames of the module's docstring, as ``(rgb, target, other)`` (HxW bool
+    masks of the target and of the other objects): the scenes, then per background its gray
+    scenes and its empty tables."""
     from fastorient.vision import synthetic
-    rng = np.random.default_rng(seed)
-    xs, ys = [], []
 
-    def add(scene):
-        objects = np.zeros(scene.rgb.shape[:2], bool)
-        for obj in scene.objects:
-            objects |= obj.mask.astype(bool)
-        x, y = frame_samples(scene.rgb, objects, border_fraction, rng)
-        xs.append(x)
-        ys.append(y)
+    def split(scene):
+        other = np.zeros(scene.rgb.shape[:2], bool)
+        for k, obj in enumerate(scene.objects):
+            if k != scene.target:
+                other |= obj.mask.astype(bool)
+        return scene.rgb, scene.target_object.mask.astype(bool), other
 
     for i in range(n_scenes):
-        add(synthetic.random_scene(SYNTHETIC_SEED + i))
+        yield split(synthetic.random_scene(SYNTHETIC_SEED + i))
     for b, name in enumerate(synthetic.BACKGROUNDS):
         for i in range(n_gray if name in GRAY_BACKGROUNDS else 0):
-            add(synthetic.random_scene(SYNTHETIC_SEED + GRAY_SEED_OFFSET + 1000 * b + i,
-                                       background=name, grayscale=True))
+            yield split(synthetic.random_scene(SYNTHETIC_SEED + GRAY_SEED_OFFSET + 1000 * b + i,
+                                               background=name, grayscale=True))
         for i in range(n_empty):
             table_rng = np.random.default_rng(SYNTHETIC_SEED + 1000 * (1 + b) + i)
             table = synthetic.make_background(name, table_rng)
             rgb, _ = synthetic.render([], table, table_rng, noise=2.0)
-            x, y = frame_samples(rgb, np.zeros(rgb.shape[:2], bool), border_fraction, rng)
-            xs.append(x)
-            ys.append(y)
+            empty = np.zeros(rgb.shape[:2], bool)
+            yield rgb, empty, empty
+
+
+def synthetic_set(border_fraction: float, n_scenes: int = SYNTHETIC_SCENES,
+                  n_empty: int = EMPTY_PER_BACKGROUND, seed: int = 0,
+                  n_gray: int = GRAY_PER_BACKGROUND):
+    """``(X, y)`` of generated scenes and empty tables (see the module's docstring)."""
+    rng = np.random.default_rng(seed)
+    xs, ys = [], []
+    for rgb, target, other in synthetic_frames(n_scenes, n_empty, n_gray):
+        x, y = frame_samples(rgb, target | other, border_fraction, rng)
+        xs.append(x)
+        ys.append(y)
     return np.concatenate(xs), np.concatenate(ys)
 
 
