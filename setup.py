@@ -24,8 +24,9 @@ setup(
         "gaze": ["pyzmq>=25", "msgpack>=1.0"],
         "eval": ["matplotlib>=3.7", "tqdm>=4.60"],
         "ray": ["ray>=2.9"],
-        # make target-net only (the detector runs the network with OpenCV's dnn module)
-        "train": ["torch>=2.1", "onnx>=1.14"],
+        # make target-net only (the detector runs the network with OpenCV's dnn module); onnx
+        # from 1.17 on wants ml_dtypes built for numpy 2, and requirements.txt pins numpy 1.26
+        "train": ["torch>=2.1", "onnx>=1.14,<1.17"],
     },
     entry_points={
         "console_scripts": [

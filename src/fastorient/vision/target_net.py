@@ -7,19 +7,19 @@ ring of "object" round a disc it is unsure of, a spoon's bowl is found without i
 the object nearest the centre is not told from the one that touches it. This network looks at
 the same 17 feature planes (:data:`~fastorient.vision.pixels.FEATURES`, the working image's,
 resampled to :data:`NET_SIZE`) and at each pixel's place in the frame, over a field of about
-60 pixels of :data:`NET_SIZE`, and gives two maps:
+90 of its 160 pixels across, and gives two maps:
 
 - *target*: the pixels of the object that the camera is pointed at (the one nearest the
   centre, as the scenes of its training define it);
 - *object*: the pixels of any object.
 
-It is a U-Net of four levels (8, 16, 32 and 32 channels; 3x3 convolutions, batch norm folded
-in, ReLU, max pooling and nearest upsampling), trained with PyTorch on the project's own tuning
+It is a U-Net of four levels (8, 16, 32 and 32 channels; 3x3 convolutions, batch norm, ReLU,
+max pooling and nearest upsampling; about 77,000 weights), trained with PyTorch on the project's own tuning
 pool only (:mod:`fastorient.eval.holdout.net_training`, ``make target-net``; the held-out pool
 is never read), and run by OpenCV's dnn module from :data:`MODEL_PATH` (ONNX). Features
 measured against the table, rather than the image's colours, are what lets it carry over to
 tables and objects it has never seen: the same network on RGB did better on the tuning pool
-and far worse on the held-out one (README, "The learned target").
+and far worse on the held-out one (docs/hard_cases.md, "The learned target").
 """
 from __future__ import annotations
 
