@@ -275,3 +275,14 @@ def test_without_its_file_the_detector_goes_on_with_the_pixel_cues_rules(monkeyp
         np.testing.assert_array_equal(det.mask, rules.mask)
     finally:
         target_net.default_net.cache_clear()
+
+
+def test_threads_sharing_the_network_get_each_their_own_answer():
+    # a node's image callback and its estimate service may ask it at once
+    from concurrent.futures import ThreadPoolExecutor
+    works = [_work(random_scene(12100 + k, n_distractors=0).rgb) for k in range(4)]
+    alone = [target_net.target_maps(w, 0.05) for w in works]
+    with ThreadPoolExecutor(4) as pool:
+        together = list(pool.map(lambda w: target_net.target_maps(w, 0.05), works * 3))
+    for k, maps in enumerate(together):
+        np.testing.assert_allclose(maps, alone[k % 4], atol=1e-4)

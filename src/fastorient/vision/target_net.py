@@ -2,9 +2,9 @@
 features (a ROS-free step).
 
 The learned cue (:mod:`fastorient.vision.pixels`) decides each pixel alone, from features
-measured against the border band. It cannot see a shape: a white cup on a white table is a
-ring of "object" round a disc it is unsure of, a spoon's bowl is found without its handle, and
-the object nearest the centre is not told from the one that touches it. This network looks at
+measured against the border band. It cannot see a shape, so it seldom mends a part that the
+colour cues found (a spoon's bowl without its handle, the shaded flank of a white cup), and it
+does not tell the object nearest the centre from one that touches it. This network looks at
 the same 17 feature planes (:data:`~fastorient.vision.pixels.FEATURES`, the working image's,
 resampled to :data:`NET_SIZE`) and at each pixel's place in the frame, over a field of about
 90 of its 160 pixels across, and gives two maps:
@@ -14,9 +14,9 @@ resampled to :data:`NET_SIZE`) and at each pixel's place in the frame, over a fi
 - *object*: the pixels of any object.
 
 It is a U-Net of four levels (8, 16, 32 and 32 channels; 3x3 convolutions, batch norm, ReLU,
-max pooling and nearest upsampling; about 77,000 weights), trained with PyTorch on the project's own tuning
-pool only (:mod:`fastorient.eval.holdout.net_training`, ``make target-net``; the held-out pool
-is never read), and run by OpenCV's dnn module from :data:`MODEL_PATH` (ONNX). Features
+max pooling and nearest upsampling; about 77,000 weights), trained with PyTorch on the
+project's own tuning pool only (:mod:`fastorient.eval.holdout.net_training`,
+``make target-net``; the held-out pool is never read), and run by OpenCV's dnn module from :data:`MODEL_PATH` (ONNX). Features
 measured against the table, rather than the image's colours, are what lets it carry over to
 tables and objects it has never seen: the same network on RGB did better on the tuning pool
 and far worse on the held-out one (docs/hard_cases.md, "The learned target").
@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import functools
 import os
+import threading
 import warnings
 from typing import Optional, Tuple
 
@@ -72,13 +73,15 @@ def net_input(work: np.ndarray, border_fraction: float) -> np.ndarray:
 
 
 class TargetNet:
-    """The network of an ONNX file, run by ``cv2.dnn`` (one instance per process: a
-    ``cv2.dnn.Net`` is not to be shared between threads)."""
+    """The network of an ONNX file, run by ``cv2.dnn``. A ``cv2.dnn.Net`` holds its input and
+    its buffers, so one call runs at a time (a node's image callback and its estimate service
+    run on threads of their own)."""
 
     def __init__(self, path: str = MODEL_PATH) -> None:
         if not os.path.isfile(path):
             raise OSError(f"no such file: {path}")
         self.path = path
+        self._lock = threading.Lock()
         self._net = cv2.dnn.readNetFromONNX(path)
         probe = self.logits(np.zeros((1, N_INPUTS, NET_SIZE[1], NET_SIZE[0]), np.float32))
         if probe.shape != (len(OUTPUTS), NET_SIZE[1], NET_SIZE[0]):
@@ -87,8 +90,9 @@ class TargetNet:
 
     def logits(self, blob: np.ndarray) -> np.ndarray:
         """The network's output planes (len(OUTPUTS) x H x W logits) for an input blob."""
-        self._net.setInput(blob)
-        return self._net.forward()[0]
+        with self._lock:
+            self._net.setInput(blob)
+            return self._net.forward()[0].copy()
 
     def maps(self, work: np.ndarray, border_fraction: float) -> np.ndarray:
         """The target and object decisions at every pixel of ``work`` (2 x H x W float32,

@@ -13,9 +13,9 @@ Each frame gives the network's input (:func:`~fastorient.vision.target_net.net_i
 masks at :data:`~fastorient.vision.target_net.NET_SIZE`: the target's pixels and every object's.
 The loss is the binary cross-entropy of both maps plus the Dice loss of the target map. The
 frames are flipped left-right and up-down at random (the features and the coordinates are
-flipped together, so the centre stays the centre). Training is seeded, but PyTorch's CPU
-kernels do not promise the same sums from run to run, so a second run gives a close network,
-not the same bytes.
+flipped together, so the centre stays the centre). Training is seeded; whether a second run
+gives the same bytes was not checked (PyTorch's CPU kernels do not promise the same sums), and
+the shipped file is from one run.
 
     python bench/train_target_net.py          # make target-net
 """
