@@ -160,10 +160,11 @@ def test_the_shipped_model_tells_an_object_from_its_table():
     assert (objects & truth).sum() / (objects | truth).sum() >= 0.7
 
 
-def _asked(monkeypatch, detector, rgb):
+def _asked(monkeypatch, detector, rgb, cue="object_values"):
+    """``detector.detect(rgb)`` and how often it called ``target.<cue>``."""
     calls = []
-    real = target.object_values
-    monkeypatch.setattr(target, "object_values", lambda *a, **k: calls.append(1) or real(*a, **k))
+    real = getattr(target, cue)
+    monkeypatch.setattr(target, cue, lambda *a, **k: calls.append(1) or real(*a, **k))
     return detector.detect(rgb), len(calls)
 
 

@@ -11,6 +11,8 @@ from fastorient.eval.holdout import net_training, pixel_training
 from fastorient.vision import pixels, target, target_net
 from fastorient.vision.synthetic import make_background, random_scene, render
 
+import test_vision_pixels
+
 IMPROVED = FastOrient()
 
 
@@ -213,10 +215,7 @@ def test_a_search_mask_bounds_the_networks_target():
 
 
 def _asked(monkeypatch, detector, rgb):
-    calls = []
-    real = target.target_maps
-    monkeypatch.setattr(target, "target_maps", lambda *a, **k: calls.append(1) or real(*a, **k))
-    return detector.detect(rgb), len(calls)
+    return test_vision_pixels._asked(monkeypatch, detector, rgb, cue="target_maps")
 
 
 def test_the_network_is_asked_for_a_doubtful_target_only(monkeypatch):

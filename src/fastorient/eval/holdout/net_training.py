@@ -27,6 +27,7 @@ from typing import Iterable, Tuple
 import cv2
 import numpy as np
 
+from fastorient.eval.holdout.pixel_training import working_image
 from fastorient.vision import target_net
 
 #: The tuning pool's seeds and scenes per class that the network is trained on.
@@ -55,7 +56,6 @@ def frame_example(rgb: np.ndarray, target: np.ndarray, other: np.ndarray,
                   border_fraction: float) -> Tuple[np.ndarray, np.ndarray]:
     """``(input, masks)`` of one frame: the network's input without its coordinate planes
     (F x H x W float16) and :func:`masks`."""
-    from fastorient.eval.holdout.pixel_training import working_image
     x = target_net.net_input(working_image(rgb), border_fraction)[0, :-2]
     return x.astype(np.float16), masks(target, other)
 
