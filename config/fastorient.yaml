@@ -31,7 +31,7 @@
 # border_percentile: 98.0
 # border_margin: 1.3
 # learned_cue: true            # improved mode: the learned pixel cue's second opinion
-# learned_target: true         # improved mode: a doubtful colour target goes to the learned target's network (false: the per-pixel model's rules)
+# learned_target: true         # improved mode: a doubtful colour target, or none, goes to the learned target's network (false: the per-pixel model's rules)
 
 # --- the node ---
 # max_age: 0.5                 # [s] frames older than this on arrival are dropped (counted)

@@ -73,9 +73,7 @@ def test_a_cast_shadow_is_still_left_out():
     assert extra.sum() < 0.08 * masks[0].sum()
 
 
-@pytest.mark.parametrize("seed", [0, pytest.param(1, marks=pytest.mark.xfail(
-    strict=True, reason="the learned target takes a patch across the bar, 14.7 deg off; the "
-    "per-pixel cue's rules found the bar (README, known limits)")), 2, 3, 4, 5])
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4, 5])
 def test_a_target_crossing_the_border_is_found(seed):
     """A long cylinder across the view (a rolling pin, a bottle on its side, shaded across its
     width): the border model samples it, yet it is not background."""

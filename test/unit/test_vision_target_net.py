@@ -9,7 +9,7 @@ from hypothesis import given, settings, strategies as st
 from fastorient import FastOrient, Params
 from fastorient.eval.holdout import net_training, pixel_training
 from fastorient.vision import pixels, target, target_net
-from fastorient.vision.synthetic import make_background, random_scene, render
+from fastorient.vision.synthetic import BACKGROUNDS, make_background, random_scene, render
 
 import test_vision_pixels
 
@@ -75,7 +75,7 @@ def test_the_shipped_network_finds_the_target_of_a_generated_scene(seed, backgro
     assert ((maps[0] > 0) & others).sum() <= 0.1 * max(1, others.sum())
 
 
-@pytest.mark.parametrize("name", ["wood", "white", "beige", "cluttered", "dark"])
+@pytest.mark.parametrize("name", BACKGROUNDS)
 def test_the_shipped_network_sees_no_target_on_an_empty_table(name):
     rng = np.random.default_rng(31337)
     rgb, _ = render([], make_background(name, rng), rng, noise=2.0)
@@ -109,7 +109,6 @@ def test_training_examples_are_the_input_and_the_two_masks():
 
 def test_the_generated_frames_end_in_empty_tables_with_empty_masks():
     frames = list(pixel_training.synthetic_frames(n_scenes=2, n_empty=1, n_gray=0))
-    from fastorient.vision.synthetic import BACKGROUNDS
     assert len(frames) == 2 + len(BACKGROUNDS)
     for rgb, tgt, other in frames[:2]:
         assert tgt.any() and not (tgt & other).any()
@@ -147,11 +146,12 @@ def _region(mask):
     return max(target.steps.contour_regions(mask), key=lambda r: r.area)
 
 
-def _decision(*boxes):
-    """Fake network maps: target (and object) +3 over the boxes, -3 elsewhere."""
+def _decision(*boxes, level=None):
+    """Fake network maps: target (and object) ``level`` over the boxes (by default half
+    :data:`~fastorient.vision.target.NET_SURE`: a target that must stand out), -3 elsewhere."""
     d = np.full((160, 213), -3.0, np.float32)
     for y0, y1, x0, x1 in boxes:
-        d[y0:y1, x0:x1] = 3.0
+        d[y0:y1, x0:x1] = target.NET_SURE / 2 if level is None else level
     return np.stack([d, d])
 
 
@@ -204,6 +204,20 @@ def test_a_network_region_that_does_not_stand_out_is_not_taken():
     assert target.network_target(P, flat, flat, 1.0, None, mark, _decision((60, 100, 70, 170))) is mark
 
 
+@pytest.mark.parametrize("above, taken", [(-0.1, False), (0.0, True), (1.0, True)])
+def test_a_region_the_network_is_sure_of_need_not_stand_out(above, taken):
+    # a gray tool on a gray board differs from it in grain and edges, not in the colour
+    # statistics that the evidence rule reads: the network's mean logit over its region decides
+    flat = np.clip(np.random.default_rng(1).normal(120, 2.0, (160, 213, 3)), 0, 255).astype(np.uint8)
+    flat[10:30, 10:40] = (60, 60, 60)
+    mark = _region(_colour(10, 30, 10, 40))
+    decision = _decision((60, 100, 70, 170), level=target.NET_SURE + above)
+    out = target.network_target(P, flat, flat, 1.0, None, mark, decision)
+    assert (out is not mark) == taken
+    if taken:
+        assert out.bbox == (70, 60, 100, 40)
+
+
 def test_a_search_mask_bounds_the_networks_target():
     work = _table_with_box()
     work[10:30, 10:40] = (60, 60, 60)
@@ -243,14 +257,21 @@ def test_warm_up_runs_the_network_once_with_the_learned_target_only(monkeypatch)
     assert len(maps) == 1 and maps[0].shape == (2, h, w) and np.all(np.isfinite(maps[0]))
 
 
-def test_an_empty_desk_is_not_put_to_the_network(monkeypatch):
-    # its mat reaches the border: the colour cues know it for table and find no target; the
-    # network alone takes the mat for one (a third of the frame), so it is not asked then
+@pytest.mark.parametrize("name", BACKGROUNDS)
+def test_with_no_colour_target_the_network_is_asked_and_an_empty_table_stays_empty(monkeypatch, name):
+    # the desk's mat reaches the border: the network of the first training took it for a
+    # target (a third of the frame), the shipped one does not
     rng = np.random.default_rng(31337)
-    rgb, _ = render([], make_background("desk", rng), rng, noise=2.0)
-    assert (target_net.target_maps(_work(rgb), 0.05)[0] > 0).mean() > 0.2
+    rgb, _ = render([], make_background(name, rng), rng, noise=2.0)
     det, asked = _asked(monkeypatch, IMPROVED, rgb)
-    assert not det.found and asked == 0
+    assert not det.found and asked == 1
+
+
+def test_with_no_colour_target_the_networks_own_target_is_taken():
+    work = _table_with_box()
+    out = target.network_target(P, work, work, 1.0, None, None, _decision((60, 100, 70, 170)))
+    assert out.bbox == (70, 60, 100, 40)
+    assert target.network_target(P, work, work, 1.0, None, None, _decision()) is None
 
 
 def test_a_working_image_smaller_than_half_the_networks_is_not_put_to_it():

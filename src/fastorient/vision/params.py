@@ -70,9 +70,9 @@ class Params:
         border_margin: factor applied to that percentile.
         learned_cue: ask the learned cue (:mod:`fastorient.vision.pixels`) when the colour
             cues' target does not cover the centre or is not outlined by an edge (improved mode).
-        learned_target: a doubtful colour target goes to the network of
+        learned_target: a doubtful colour target, or none, goes to the network of
             :mod:`fastorient.vision.target_net` (:func:`fastorient.vision.target.network_target`);
-            with no colour target, or false, to the per-pixel model's rules
+            false: to the per-pixel model's rules
             (:func:`fastorient.vision.target.second_opinion`).
     """
 

@@ -155,12 +155,12 @@ def second_opinion(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
     when the colour cues found no target, or one that neither covers nor is near the image
     centre, or is cut by the image border (:func:`cut_by_border`), or whose outline is not on
     an edge (:func:`~fastorient.vision.flood.outline_on_edge`);
-    ``p.learned_cue`` False: ``target``. With ``p.learned_target`` (the default), a colour
-    target and the network of :mod:`fastorient.vision.target_net`, the network decides instead
+    ``p.learned_cue`` False: ``target``. With ``p.learned_target`` (the default) and the
+    network of :mod:`fastorient.vision.target_net`, the network decides instead
     (:func:`network_target`); these rules are the per-pixel cue's, without it."""
     if not p.learned_cue:
         return target
-    if p.learned_target and target is not None:
+    if p.learned_target:
         maps = target_maps(work, p.border_fraction)
         if maps is not None:
             return network_target(p, rgb, work, scale, search, target, maps)
@@ -224,24 +224,22 @@ KEEP_MARGIN = 2
 
 
 def network_target(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
-                   search: Optional[np.ndarray], target: steps.Region,
-                   maps: np.ndarray) -> steps.Region:
-    """The learned target's answer for a doubtful colour ``target``, from the network's maps
-    (``maps[0]`` > 0: target, at the working scale): the region of its target map nearest
-    the image centre that stands out (:func:`nearest_standing_out`, as the cues' regions
-    must), unless it is ``target`` again (:data:`KEEP_SHARE`); ``target`` when the network
-    finds none. Not asked when the colour cues found no target: on an empty desk whose mat
-    reaches the border the network takes the mat for a target, which the colour cues know
-    for table (``test_an_empty_desk_is_not_put_to_the_network``)."""
+                   search: Optional[np.ndarray], target: Optional[steps.Region],
+                   maps: np.ndarray) -> Optional[steps.Region]:
+    """The learned target's answer for a doubtful colour ``target`` (None: the colour cues
+    found none), from the network's maps (``maps[0]`` > 0: target, at the working scale): the
+    region of its target map nearest the image centre that it is sure of (:data:`NET_SURE`) or
+    that stands out (:func:`stands_out_at`, as the cues' regions must), unless it is ``target``
+    again (:data:`KEEP_SHARE`); ``target`` when the network finds none."""
     h, w = work.shape[:2]
     mask = cv2.compare(maps[0], 0.0, cv2.CMP_GT)
     found = steps.contour_regions(mask, p.pixels(p.min_area_fraction, h * w),
                                   p.pixels(LARGE_AREA_FRACTION, h * w))
     if search is not None:
         found = [r for r in found if contour_in(r, search)]
-    learned = nearest_standing_out(work, found, (w, h), rgb, scale)
-    if learned is None:
-        return target
+    learned = _nearest_sure(work, found, (w, h), rgb, scale, maps[0])
+    if learned is None or target is None:
+        return target if learned is None else learned
     colour = np.zeros((h, w), np.uint8)
     cv2.drawContours(colour, [target.contour], -1, 255, thickness=cv2.FILLED)
     drawn = np.zeros((h, w), np.uint8)
@@ -256,6 +254,27 @@ def network_target(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
 
 
 _KEEP_DISC = ellipse(2 * KEEP_MARGIN + 1)
+
+#: A region of the network's target map need not stand out (the evidence rule) when the
+#: network is this sure of it (its mean logit over the region): a gray tool on a gray board
+#: differs from the board in grain and edges, which the features carry, and not in the colour
+#: statistics that the evidence rule reads. Set on tuning seed 0 (2, 3 and 4 tried: 89.6 / 86.8,
+#: 89.6 / 86.8 and 89.4 / 86.6 detected / within 10 degrees, with the network asked for a
+#: colour target only); ``bench/holdout_check.py`` gave 93.8% of 800 frames with and without it.
+NET_SURE = 3.0
+
+
+def _nearest_sure(work: np.ndarray, candidates, size, rgb: np.ndarray, scale: float,
+                  logits: np.ndarray) -> Optional[steps.Region]:
+    """The region nearest the image centre, of the first :data:`MAX_TRIES`, that the network
+    is sure of (:data:`NET_SURE`, its ``logits`` at the working scale) or that stands out."""
+    ranked = sorted(candidates, key=lambda r: steps.centre_rank(r, size))
+    for region in ranked[:MAX_TRIES]:
+        x, y, bw, bh = region.bbox
+        sure = cv2.mean(logits[y:y + bh, x:x + bw], steps.contour_roi(region))[0] >= NET_SURE
+        if sure or stands_out_at(work, region, rgb, scale):
+            return region
+    return None
 
 
 def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.ndarray,

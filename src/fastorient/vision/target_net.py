@@ -13,8 +13,8 @@ resampled to :data:`NET_SIZE`) and at each pixel's place in the frame, over a fi
   centre, as the scenes of its training define it);
 - *object*: the pixels of any object.
 
-It is a U-Net of four levels (8, 16, 32 and 32 channels; 3x3 convolutions, batch norm, ReLU,
-max pooling and nearest upsampling; about 77,000 weights), trained with PyTorch on the
+It is a U-Net of four levels (12, 24, 48 and 48 channels; 3x3 convolutions, batch norm, ReLU,
+max pooling and nearest upsampling; about 173,000 weights), trained with PyTorch on the
 project's own tuning pool only (:mod:`fastorient.eval.holdout.net_training`,
 ``make target-net``; the held-out pool is never read), and run by OpenCV's dnn module from :data:`MODEL_PATH` (ONNX). Features
 measured against the table, rather than the image's colours, are what lets it carry over to

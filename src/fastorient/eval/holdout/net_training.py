@@ -36,8 +36,8 @@ CASES_PER_CLASS = 240
 #: Left out: no table in view.
 LEFT_OUT = ("covers_view",)
 #: The U-Net's channels at each level, and the training's schedule.
-CHANNELS = (8, 16, 32, 32)
-EPOCHS = 12
+CHANNELS = (12, 24, 48, 48)
+EPOCHS = 14
 BATCH = 16
 LEARNING_RATE = 3e-3
 WEIGHT_DECAY = 1e-4
@@ -118,7 +118,8 @@ def train(x: np.ndarray, y: np.ndarray, epochs: int = EPOCHS, log=print):
     from torch.nn import functional as F
     torch.manual_seed(SEED)
     rng = np.random.default_rng(SEED)
-    net = make_net(x.shape[1])
+    # channels-last halves the time of a step on the CPU (measured: 11 against 22 ms a frame)
+    net = make_net(x.shape[1]).to(memory_format=torch.channels_last)
     sample = x[::max(1, len(x) // 300)].astype(np.float32)
     net.mean.copy_(torch.from_numpy(sample.mean(axis=(0, 2, 3))).view(1, -1, 1, 1))
     net.spread.copy_(torch.from_numpy(sample.std(axis=(0, 2, 3)) + 1e-3).view(1, -1, 1, 1))
@@ -139,7 +140,8 @@ def train(x: np.ndarray, y: np.ndarray, epochs: int = EPOCHS, log=print):
             if rng.random() < 0.5:
                 xb, yb = xb[:, :, ::-1], yb[:, :, ::-1]
             xt = torch.cat([torch.from_numpy(np.ascontiguousarray(xb)),
-                            xy.expand(len(idx), -1, -1, -1)], 1)
+                            xy.expand(len(idx), -1, -1, -1)], 1).contiguous(
+                                memory_format=torch.channels_last)
             yt = torch.from_numpy(np.ascontiguousarray(yb))
             logits = net(xt)
             p, g = torch.sigmoid(logits[:, 0]), yt[:, 0]
@@ -151,7 +153,7 @@ def train(x: np.ndarray, y: np.ndarray, epochs: int = EPOCHS, log=print):
             sched.step()
             total += loss.item()
         log(f"epoch {epoch + 1}/{epochs}: loss {total / n_batches:.4f}, {time.time() - t0:.0f} s")
-    return net.eval()
+    return net.to(memory_format=torch.contiguous_format).eval()
 
 
 def export(net, path: str) -> None:
