@@ -181,6 +181,20 @@ def test_the_colour_target_is_kept_when_the_network_finds_the_same_object(grown_
     assert (out is colour) == kept
 
 
+@pytest.mark.parametrize("x1, above, kept", [(120, -1.0, True), (120, 1.0, False),
+                                             (85, -1.0, False)])
+def test_a_part_of_the_colour_target_that_the_network_is_not_sure_of_keeps_it(x1, above, kept):
+    # the network's region lies inside the colour target: its left half (70:120 of 70:170),
+    # or a strip of 15% (70:85), which is less than PART_OF
+    work = _table_with_box()
+    colour = _region(_colour(60, 100, 70, 170))
+    decision = _decision((60, 100, 70, x1), level=target.PART_SURE + above)
+    out = target.network_target(P, work, work, 1.0, None, colour, decision)
+    assert (out is colour) == kept
+    if not kept:
+        assert out.bbox == (70, 60, x1 - 70, 40)
+
+
 def test_another_object_at_the_centre_replaces_the_colour_cues_target():
     work = _table_with_box()
     work[10:30, 10:40] = (60, 60, 60)                              # a dark mark in a corner
