@@ -225,11 +225,11 @@ KEEP_MARGIN = 2
 #: sure of: at least PART_INSIDE of the network's region lies in the colour target, it covers
 #: at least PART_OF of it, and its mean logit is under PART_SURE. Held out, such parts had
 #: replaced a right colour target (a stretch of a dark bar or of scissors' blades, a white
-#: rabbit's shaded half, a ragged patch of a board larger than the view; mean logit 3.1-4.7);
-#: on tuning seed 0, the parts that rightly replaced the colour target and covered a quarter of
-#: it or more were surer (5.7-8.4). PART_SURE set on seed 0: 4, 4.5 and 5 won it one scene,
-#: 5.5 lost one, 7 lost 13. PART_OF was added after looking at the held-out pool: without it a
-#: rod inside the filled outline of a brick wall's grout (3% of it) was kept out.
+#: rabbit's shaded half, a ragged patch of a board larger than the view; mean logit 3.1-4.7 in
+#: 12 of 13); on tuning seed 0, the parts that rightly replaced the colour target and covered a
+#: quarter of it or more were surer (5.7-8.4). PART_SURE set on seed 0: 4, 4.5 and 5 won it one
+#: scene, 5.5 lost one, 7 lost 13. PART_OF was added after looking at the held-out pool:
+#: without it a rod inside the filled outline of a brick wall's grout (3% of it) was kept out.
 PART_INSIDE = 0.9
 PART_OF = 0.25
 PART_SURE = 5.0
