@@ -277,8 +277,9 @@ _KEEP_DISC = ellipse(2 * KEEP_MARGIN + 1)
 #: network is this sure of it (its mean logit over the region): a gray tool on a gray board
 #: differs from the board in grain and edges, which the features carry, and not in the colour
 #: statistics that the evidence rule reads. Set on tuning seed 0 (2, 3 and 4 tried: 89.6 / 86.8,
-#: 89.6 / 86.8 and 89.4 / 86.6 detected / within 10 degrees, with the network asked for a
-#: colour target only); ``bench/holdout_check.py`` gave 93.8% of 800 frames with and without it.
+#: 89.6 / 86.8 and 89.4 / 86.6 detected / within 10 degrees); ``bench/holdout_check.py`` gave
+#: 93.8% of 800 frames with and without it (both with the network asked for a colour target
+#: only, before :func:`network_target` took no target too).
 NET_SURE = 3.0
 
 
