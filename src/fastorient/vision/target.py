@@ -250,7 +250,7 @@ def network_target(p: Params, rgb: np.ndarray, work: np.ndarray, scale: float,
                                   p.pixels(LARGE_AREA_FRACTION, h * w))
     if search is not None:
         found = [r for r in found if contour_in(r, search)]
-    learned = _nearest_sure(work, found, (w, h), rgb, scale, maps[0])
+    learned = nearest_standing_out(work, found, (w, h), rgb, scale, logits=maps[0])
     if learned is None or target is None:
         return target if learned is None else learned
     colour = np.zeros((h, w), np.uint8)
@@ -281,19 +281,6 @@ _KEEP_DISC = ellipse(2 * KEEP_MARGIN + 1)
 #: 93.8% of 800 frames with and without it (both with the network asked for a colour target
 #: only, before :func:`network_target` took no target too).
 NET_SURE = 3.0
-
-
-def _nearest_sure(work: np.ndarray, candidates, size, rgb: np.ndarray, scale: float,
-                  logits: np.ndarray) -> Optional[steps.Region]:
-    """The region nearest the image centre, of the first :data:`MAX_TRIES`, that the network
-    is sure of (:data:`NET_SURE`, its ``logits`` at the working scale) or that stands out."""
-    ranked = sorted(candidates, key=lambda r: steps.centre_rank(r, size))
-    for region in ranked[:MAX_TRIES]:
-        x, y, bw, bh = region.bbox
-        sure = cv2.mean(logits[y:y + bh, x:x + bw], steps.contour_roi(region))[0] >= NET_SURE
-        if sure or stands_out_at(work, region, rgb, scale):
-            return region
-    return None
 
 
 def _nearer_and_sure(learned: steps.Region, target: steps.Region, values: np.ndarray,
@@ -337,11 +324,16 @@ MAX_TRIES = 3
 
 
 def nearest_standing_out(work: np.ndarray, candidates, size, rgb: np.ndarray,
-                          scale: float) -> Optional[steps.Region]:
+                         scale: float, logits: Optional[np.ndarray] = None) -> Optional[steps.Region]:
     """The region nearest the image centre (:func:`~fastorient.vision.steps.centre_rank`), of
-    the first :data:`MAX_TRIES`, that stands out."""
+    the first :data:`MAX_TRIES`, that stands out, or that the learned target's network is sure
+    of (its mean ``logits`` over the region, at the working scale, at least :data:`NET_SURE`)."""
     ranked = sorted(candidates, key=lambda r: steps.centre_rank(r, size))
     for region in ranked[:MAX_TRIES]:
+        if logits is not None:
+            x, y, bw, bh = region.bbox
+            if cv2.mean(logits[y:y + bh, x:x + bw], steps.contour_roi(region))[0] >= NET_SURE:
+                return region
         if stands_out_at(work, region, rgb, scale):
             return region
     return None
