@@ -7,6 +7,7 @@
 #   make bench-gaze   gaze teleoperation: 50 seeded scenes of 2-3 objects, the simulated user looks at one
 #   make pixel-model   train the learned cue's pixel model on the tuning pool (src/fastorient/vision/pixel_model.npz)
 #   make target-net   train the learned target's network on the tuning pool (src/fastorient/vision/target_net.onnx; needs pip install -e .[train])
+#   make holdout TARGET_NET=FILE.onnx   the held-out figures with another network for the learned target
 #   make fuzz    10,000 malformed and adversarial images through a running fastorient_node
 #   make check-install   a new catkin workspace with /usr/bin/python3, its install space run
 #   make check-multi-machine   the two-computer recipe on two loopback addresses
@@ -25,6 +26,9 @@ WS := $(ROOT)/build
 STAMPS := $(ROOT)/.stamps
 SYSPY := /usr/bin/python3
 OUT ?= $(ROOT)/out
+# another ONNX file for the learned target in `make holdout` (empty: the shipped one)
+TARGET_NET ?=
+NET_ARG = $(if $(TARGET_NET),--target-net $(TARGET_NET))
 
 # Debian's ROS 1, ViSP and the build tools (same names on Debian 12 and 13).
 APT_PACKAGES := ros-core ros-core-dev python3-rospy python3-roslaunch python3-rostest rosbash \
@@ -129,9 +133,9 @@ fuzz: setup
 
 # FastOrient on generated scenes it was not tuned on (other shapes, textured floors, 60 deg views).
 holdout: setup
-	$(IN_ROS) python bench/holdout_check.py
-	$(IN_ROS) python bench/compare_modes.py
-	$(IN_ROS) python bench/holdout.py --pool holdout --mode both --n-per-class 60 --workers 2 --out $(OUT)/holdout --cache $(OUT)/holdout/cache
+	$(IN_ROS) python bench/holdout_check.py $(NET_ARG)
+	$(IN_ROS) python bench/compare_modes.py $(NET_ARG)
+	$(IN_ROS) python bench/holdout.py --pool holdout --mode both --n-per-class 60 --workers 2 --out $(OUT)/holdout --cache $(OUT)/holdout/cache $(NET_ARG)
 
 # The learned cue's model: the tuning pool at seed 1 (rendered into OUT/pixel_training) and
 # generated scenes; about 10 minutes on 2 cores. The held-out pool is never read.

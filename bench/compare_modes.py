@@ -5,7 +5,7 @@ For each random scene of :func:`fastorient.vision.synthetic.random_scene` with a
 target (elongation >= 1.5), counts a success when the target is found and its orientation is
 within 10 degrees of the truth; prints the rates overall and per background / shape / condition.
 
-    python bench/compare_modes.py [--n 400] [--seed 100]
+    python bench/compare_modes.py [--n 400] [--seed 100] [--target-net ONNX]
 """
 from __future__ import annotations
 
@@ -16,8 +16,10 @@ import math
 import numpy as np
 
 from fastorient import FastOrient, Params
+from fastorient.cli.net_option import add_target_net_option, use_target_net_option
 from fastorient.vision.axial import axial_difference
 from fastorient.vision.synthetic import random_scene
+from fastorient.vision.target_net import describe_network
 
 
 def main(argv=None) -> int:
@@ -25,7 +27,9 @@ def main(argv=None) -> int:
     ap.add_argument("--n", type=int, default=400)
     ap.add_argument("--seed", type=int, default=100)
     ap.add_argument("--tolerance", type=float, default=10.0, help="degrees")
+    add_target_net_option(ap)
     args = ap.parse_args(argv)
+    use_target_net_option(ap, args)
     modes = {"improved": FastOrient(), "paper": FastOrient(Params(mode="paper"))}
     ok = {m: collections.defaultdict(list) for m in modes}
     errs = {m: [] for m in modes}
@@ -43,6 +47,7 @@ def main(argv=None) -> int:
     print(f"paper vs improved: {len(errs['improved'])} generated scenes with an elongated target "
           f"(seeds {args.seed}..{args.seed + args.n - 1}); success = found and within "
           f"{args.tolerance:g} deg")
+    print(f"  the learned target's network: {describe_network()}")
     for tag in sorted(ok["improved"], key=lambda t: (t != "all", t)):
         imp, pap = ok["improved"][tag], ok["paper"][tag]
         print(f"  {tag:<11} n={len(imp):4d}   improved {100 * np.mean(imp):5.1f}%   "

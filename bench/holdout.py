@@ -12,6 +12,7 @@ rendered, on the next run. See ``fastorient.eval.holdout``.
 
     python bench/holdout.py [--pool holdout] [--n-per-class 40] [--seed 0] [--out out/holdout]
                             [--mode both] [--workers 2] [--cache DIR] [--classes a,b]
+                            [--target-net ONNX]
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ import sys
 
 
 def main(argv=None) -> int:
+    from fastorient.cli.net_option import add_target_net_option, use_target_net_option
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pool", choices=("holdout", "tuning"), default="holdout")
     ap.add_argument("--n-per-class", type=int, default=40)
@@ -30,7 +32,9 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
     ap.add_argument("--cache", default=None, help="folder to keep (and reuse) the rendered cases")
     ap.add_argument("--classes", default=None, help="comma-separated subset of the classes")
+    add_target_net_option(ap)
     args = ap.parse_args(argv)
+    use_target_net_option(ap, args)  # before the workers start: they read it from the environment
     from fastorient.eval.holdout.cache import write_readme
     from fastorient.eval.holdout.report import run
     from fastorient.eval.holdout.scenes import CLASSES

@@ -10,20 +10,23 @@ orientation of the object's projected footprint in the image. It prints the frac
 elongated cases (truth elongation >= 1.5) whose orientation is within 10 degrees, per view,
 floor and shape, for the improved and the paper mode.
 
-    python bench/holdout_check.py [--n 400] [--seed 12345]
+    python bench/holdout_check.py [--n 400] [--seed 12345] [--save DIR] [--target-net ONNX]
 """
 from __future__ import annotations
 
 import argparse
 import collections
 import math
+import os
 
 import cv2
 import numpy as np
 
 from fastorient import FastOrient, Params
+from fastorient.cli.net_option import add_target_net_option, use_target_net_option
 from fastorient.vision.axial import axial_difference
 from fastorient.vision.synthetic import ObjectSpec, mask_orientation, render
+from fastorient.vision.target_net import describe_network
 
 W, H = 640, 480
 FOCAL = 500.0           # pixels; about 65 degrees horizontal field of view
@@ -191,7 +194,9 @@ def main(argv=None) -> int:
     ap.add_argument("--n", type=int, default=400, help="frames per view")
     ap.add_argument("--seed", type=int, default=12345)
     ap.add_argument("--save", metavar="DIR", help="write the first frames and overlays here")
+    add_target_net_option(ap)
     args = ap.parse_args(argv)
+    use_target_net_option(ap, args)
     modes = {"improved": FastOrient(), "paper": FastOrient(Params(mode="paper"))}
     ok = {m: collections.defaultdict(list) for m in modes}
     n_round = 0
@@ -209,7 +214,6 @@ def main(argv=None) -> int:
                 for key in ("all", view, "floor:" + fl, "shape:" + name, tone):
                     ok[m][key].append(good)
             if args.save and i < 12:
-                import os
                 from fastorient.vision.overlay import draw_overlay
                 os.makedirs(args.save, exist_ok=True)
                 out = draw_overlay(rgb, modes["improved"].detect(rgb))
@@ -217,6 +221,7 @@ def main(argv=None) -> int:
                             cv2.cvtColor(np.hstack([rgb, out]), cv2.COLOR_RGB2BGR))
     print(f"held-out check: {args.n} frames per view (top, 60 deg), seed {args.seed}; "
           f"{n_round} not elongated (< {ELONGATED}) skipped; within {TOLERANCE:.0f} deg of truth:")
+    print(f"  the learned target's network: {describe_network()}")
     keys = ["all", "top", "60deg"] + sorted(k for k in ok["improved"] if ":" in k)
     keys[3:] = sorted(keys[3:], key=lambda k: (not k.startswith("colour"), k))
     for key in keys:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -149,3 +150,35 @@ def test_tiny_render_truth():
     assert t["area"] > 1000 and t["centre_offset"] < 0.2
     assert not (case.target & case.other).any()
     assert case.rgb.std() > 5  # a textured table, not one colour
+
+
+def _holdout_script():
+    import importlib.util
+    import os
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "bench", "holdout.py")
+    spec = importlib.util.spec_from_file_location("holdout_script", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_report_names_the_network_that_ran_and_a_command_that_runs_it_again(tmp_path,
+                                                                               monkeypatch):
+    from fastorient.vision import target_net
+    monkeypatch.setenv(target_net.NET_ENV, "")  # empty: the shipped file; restored after the test
+    script = _holdout_script()
+    with pytest.raises(SystemExit):
+        script.main(["--target-net", str(tmp_path / "none.onnx"), "--out", str(tmp_path)])
+    assert os.environ[target_net.NET_ENV] == ""
+    variant = tmp_path / "variant.onnx"
+    variant.write_bytes(open(target_net.MODEL_PATH, "rb").read())
+    target_net.default_net.cache_clear()
+    try:
+        assert script.main(["--classes", "gray_on_gray", "--n-per-class", "1", "--mode", "improved",
+                            "--workers", "1", "--out", str(tmp_path / "out"),
+                            "--target-net", str(variant)]) == 0
+    finally:
+        target_net.default_net.cache_clear()
+    md = (tmp_path / "out" / "holdout.md").read_text()
+    assert f"--classes gray_on_gray --target-net {variant}`" in md
+    assert f"network: `{variant} (sha256 " in md

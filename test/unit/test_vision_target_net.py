@@ -1,6 +1,8 @@
 """The learned target (issue 14): the network's input, its file, what it finds on frames it was
 not trained on, and its training code (without PyTorch only what needs none).
 """
+import hashlib
+
 import cv2
 import numpy as np
 import pytest
@@ -84,6 +86,7 @@ def test_the_shipped_network_sees_no_target_on_an_empty_table(name):
 
 
 def test_a_missing_or_unreadable_network_warns_and_gives_none(monkeypatch, tmp_path):
+    monkeypatch.delenv(target_net.NET_ENV, raising=False)
     for path in (tmp_path / "none.onnx", tmp_path / "bad.onnx"):
         if path.name == "bad.onnx":
             path.write_text("not a network")
@@ -95,6 +98,27 @@ def test_a_missing_or_unreadable_network_warns_and_gives_none(monkeypatch, tmp_p
             assert target_net.target_maps(np.zeros((40, 50, 3), np.uint8), 0.05) is None
         finally:
             target_net.default_net.cache_clear()
+
+
+def test_the_environment_names_another_network_file_to_run(monkeypatch, tmp_path):
+    variant = tmp_path / "variant.onnx"
+    variant.write_bytes(open(target_net.MODEL_PATH, "rb").read())
+    digest = hashlib.sha256(variant.read_bytes()).hexdigest()[:12]
+    monkeypatch.delenv(target_net.NET_ENV, raising=False)
+    assert target_net.network_path() == target_net.MODEL_PATH
+    monkeypatch.setenv(target_net.NET_ENV, str(variant))
+    target_net.default_net.cache_clear()
+    try:
+        assert target_net.default_net().path == str(variant)
+        assert target_net.describe_network() == f"{variant} (sha256 {digest})"
+        # one that cannot be read turns the learned target off, naming the file
+        monkeypatch.setenv(target_net.NET_ENV, str(tmp_path / "none.onnx"))
+        target_net.default_net.cache_clear()
+        with pytest.warns(RuntimeWarning, match="none.onnx could not be read"):
+            assert target_net.default_net() is None
+        assert "unreadable" in target_net.describe_network()
+    finally:
+        target_net.default_net.cache_clear()
 
 
 def test_training_examples_are_the_input_and_the_two_masks():
@@ -299,6 +323,7 @@ def test_a_working_image_smaller_than_half_the_networks_is_not_put_to_it():
 def test_without_its_file_the_detector_goes_on_with_the_pixel_cues_rules(monkeypatch, tmp_path):
     from test_vision_flood import white_bar
     rgb, _, _ = white_bar(3)
+    monkeypatch.delenv(target_net.NET_ENV, raising=False)
     monkeypatch.setattr(target_net, "MODEL_PATH", str(tmp_path / "none.onnx"))
     target_net.default_net.cache_clear()
     try:

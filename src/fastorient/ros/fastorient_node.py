@@ -46,6 +46,7 @@ from fastorient.ros.param_conversion import field_names, params_from, to_ros_val
 from fastorient.ros.image_conversion import DEFAULT_MAX_PIXELS, ImageRejected, rgb_to_image
 from fastorient.srv import EstimateOrientation, EstimateOrientationResponse
 from fastorient.vision.overlay import draw_overlay
+from fastorient.vision.target_net import describe_network
 
 #: Node parameters that are not fastorient.Params fields (also in cfg/FastOrient.cfg). The
 #: estimate service's default frame count is Params.n_frames (the paper's 15).
@@ -141,7 +142,10 @@ class FastOrientNode:
     def _describe(self):
         node = ", ".join(f"{k}={getattr(self, k)}" for k in NODE_PARAMS)
         lib = ", ".join(f"{k}={getattr(self.params, k)!r}" for k in field_names())
-        return f"{node}; Params({lib})"
+        p = self.params
+        net = (f"; the learned target's network {describe_network()}"
+               if not p.paper and p.learned_cue and p.learned_target else "")
+        return f"{node}; Params({lib}){net}"
 
     def _reconfigure(self, config, level):
         """dynamic_reconfigure callback: apply a new config, or keep the old one if it is bad.

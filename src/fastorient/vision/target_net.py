@@ -24,6 +24,7 @@ and far worse on the held-out one (docs/hard_cases.md, "The learned target").
 from __future__ import annotations
 
 import functools
+import hashlib
 import os
 import threading
 import warnings
@@ -36,6 +37,10 @@ from fastorient.vision.pixels import FEATURES, pixel_features
 
 #: The shipped network (written by ``make target-net``).
 MODEL_PATH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "target_net.onnx")
+#: An environment variable naming another ONNX file to run instead of :data:`MODEL_PATH`: a
+#: variant written by ``bench/train_target_net.py --out`` is measured on the pools
+#: (``bench/holdout.py --target-net``) without replacing the shipped file.
+NET_ENV = "FASTORIENT_TARGET_NET"
 #: The network's input and output size (width, height); the features are resampled to it.
 NET_SIZE = (160, 120)
 #: Its input planes: the learned cue's features, then each pixel's x and y in -1..1.
@@ -102,14 +107,32 @@ class TargetNet:
         return np.stack([cv2.resize(plane, (w, h), interpolation=cv2.INTER_LINEAR) for plane in out])
 
 
+def network_path() -> str:
+    """The network file that :func:`default_net` loads: :data:`NET_ENV`'s, or else
+    :data:`MODEL_PATH`."""
+    return os.environ.get(NET_ENV) or MODEL_PATH
+
+
+def describe_network() -> str:
+    """:func:`network_path` and the first 12 hex digits of its file's SHA-256, for reports."""
+    path = network_path()
+    try:
+        with open(path, "rb") as fh:
+            return f"{path} (sha256 {hashlib.sha256(fh.read()).hexdigest()[:12]})"
+    except OSError as err:
+        return f"{path} (unreadable: {err.strerror})"
+
+
 @functools.lru_cache(maxsize=1)
 def default_net() -> Optional[TargetNet]:
-    """The shipped network (:data:`MODEL_PATH`), loaded once; None, with a warning, when it is
-    missing or unreadable (the detector then goes on without it)."""
+    """The network of :func:`network_path` (the shipped one unless :data:`NET_ENV` names
+    another), loaded once; None, with a warning, when it is missing or unreadable (the detector
+    then goes on without it)."""
+    path = network_path()
     try:
-        return TargetNet(MODEL_PATH)
+        return TargetNet(path)
     except (OSError, ValueError, cv2.error) as err:
-        warnings.warn(f"fastorient: the learned target is off, its network {MODEL_PATH} could "
+        warnings.warn(f"fastorient: the learned target is off, its network {path} could "
                       f"not be read ({err}); `make target-net` writes it", RuntimeWarning,
                       stacklevel=2)
         return None

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
+import os
 import time
 from pathlib import Path
 
 from fastorient.eval.holdout import score as S
 from fastorient.eval.holdout.gallery import gallery, worst
 from fastorient.eval.holdout.scenes import CLASSES, DESCRIPTIONS, INFORMATIONAL
+from fastorient.vision.target_net import NET_ENV, describe_network
 
 
 def sources_text(pool: str) -> str:
@@ -54,9 +56,12 @@ def run(pool: str, n_per_class: int, seed: int, out, modes, workers: int = 1, ca
     galleries = _galleries(results, modes, out, pool, cache)
     cmd = (f"python bench/holdout.py --pool {pool} --n-per-class {n_per_class} --seed {seed} "
            f"--mode {'both' if len(modes) == 2 else modes[0]} --out {out}"
-           + (f" --cache {cache}" if cache else ""))
+           + (f" --cache {cache}" if cache else "")
+           + (f" --classes {','.join(classes)}" if tuple(classes) != tuple(CLASSES) else "")
+           + (f" --target-net {os.environ[NET_ENV]}" if os.environ.get(NET_ENV) else ""))
     md = [f"# FastOrient on the hard cases, pool `{pool}`", "",
           f"`{cmd}` -- {len(results)} cases in {elapsed:.0f} s ({workers} workers).", "",
+          f"The learned target's network: `{describe_network()}`.", "",
           tab, "", "Outcomes:", "", S.categories_table(summary, classes), "",
           "In the paper's terms (found in full or in part; see the rules):", "",
           S.paper_terms_table(summary, classes, INFORMATIONAL), "",
