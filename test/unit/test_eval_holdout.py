@@ -154,7 +154,6 @@ def test_tiny_render_truth():
 
 def _holdout_script():
     import importlib.util
-    import os
     path = os.path.join(os.path.dirname(__file__), "..", "..", "bench", "holdout.py")
     spec = importlib.util.spec_from_file_location("holdout_script", path)
     module = importlib.util.module_from_spec(spec)
