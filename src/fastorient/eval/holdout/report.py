@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import json
-import os
 import time
 from pathlib import Path
 
 from fastorient.eval.holdout import score as S
 from fastorient.eval.holdout.gallery import gallery, worst
 from fastorient.eval.holdout.scenes import CLASSES, DESCRIPTIONS, INFORMATIONAL
-from fastorient.vision.target_net import NET_ENV, describe_network
+from fastorient.vision.target_net import MODEL_PATH, describe_network, network_path
 
 
 def sources_text(pool: str) -> str:
@@ -58,7 +57,7 @@ def run(pool: str, n_per_class: int, seed: int, out, modes, workers: int = 1, ca
            f"--mode {'both' if len(modes) == 2 else modes[0]} --out {out}"
            + (f" --cache {cache}" if cache else "")
            + (f" --classes {','.join(classes)}" if tuple(classes) != tuple(CLASSES) else "")
-           + (f" --target-net {os.environ[NET_ENV]}" if os.environ.get(NET_ENV) else ""))
+           + (f" --target-net {network_path()}" if network_path() != MODEL_PATH else ""))
     md = [f"# FastOrient on the hard cases, pool `{pool}`", "",
           f"`{cmd}` -- {len(results)} cases in {elapsed:.0f} s ({workers} workers).", "",
           f"The learned target's network: `{describe_network()}`.", "",
